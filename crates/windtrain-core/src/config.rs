@@ -1,0 +1,325 @@
+//! Strict configuration loading: defaults, then a TOML or JSON file, then `path=value` overrides,
+//! then validation.
+//!
+//! Every stage's configuration is a serde struct whose `Default` holds the paper's values and whose
+//! fields are `#[serde(deny_unknown_fields)]`. Loading never ignores a key: a misspelt field is an
+//! error that names its dotted path and the keys that were expected. Overrides (`--set
+//! wind.hub_height_m=90` on the command line) go through exactly the same deserialisation and
+//! validation as a file.
+//!
+//! Tagged enums in configurations use the tag key `kind`; when a file gives a different `kind`
+//! than the default, the default's object is replaced rather than merged.
+
+use std::path::Path;
+
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use serde_json::Value;
+
+use crate::validate::{ConfigError, Validate};
+
+/// Text format of a configuration file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConfigFormat {
+    /// TOML (`.toml`).
+    Toml,
+    /// JSON (`.json`).
+    Json,
+}
+
+impl ConfigFormat {
+    /// Format from a file extension (`.toml` or `.json`).
+    pub fn from_path(path: &Path) -> Result<Self, ConfigError> {
+        match path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+        {
+            Some(e) if e == "toml" => Ok(ConfigFormat::Toml),
+            Some(e) if e == "json" => Ok(ConfigFormat::Json),
+            _ => Err(ConfigError::Parse {
+                source_name: path.display().to_string(),
+                message: "configuration files must end in .toml or .json".into(),
+            }),
+        }
+    }
+}
+
+/// Parse configuration text into a JSON value tree.
+fn parse_text(text: &str, format: ConfigFormat, source_name: &str) -> Result<Value, ConfigError> {
+    let parse_err = |message: String| ConfigError::Parse {
+        source_name: source_name.to_string(),
+        message,
+    };
+    match format {
+        ConfigFormat::Json => serde_json::from_str(text).map_err(|e| parse_err(e.to_string())),
+        ConfigFormat::Toml => {
+            let v: toml::Table = toml::from_str(text).map_err(|e| parse_err(e.to_string()))?;
+            serde_json::to_value(v).map_err(|e| parse_err(e.to_string()))
+        }
+    }
+}
+
+/// Merge `over` into `base`: objects recursively, anything else replaced.
+fn merge(base: &mut Value, over: Value) {
+    match (base, over) {
+        (Value::Object(b), Value::Object(o)) => {
+            let tags_differ =
+                matches!((b.get("kind"), o.get("kind")), (Some(x), Some(y)) if x != y);
+            if tags_differ {
+                *b = o;
+                return;
+            }
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o,
+    }
+}
+
+/// Parse the right-hand side of an override: a TOML value (number, bool, string in quotes,
+/// array, inline table) or, failing that, the bare text as a string.
+fn parse_override_value(text: &str) -> Value {
+    let wrapped = format!("v = {text}");
+    if let Ok(mut t) = toml::from_str::<toml::Table>(&wrapped)
+        && let Some(v) = t.remove("v")
+        && let Ok(j) = serde_json::to_value(v)
+    {
+        return j;
+    }
+    Value::String(text.trim().to_string())
+}
+
+/// Apply one `path.to.field=value` override to a value tree. The path must already exist.
+pub fn apply_override(tree: &mut Value, expr: &str) -> Result<(), ConfigError> {
+    let (path, value) = expr.split_once('=').ok_or_else(|| ConfigError::Parse {
+        source_name: format!("--set {expr}"),
+        message: "expected path.to.field=value".into(),
+    })?;
+    let path = path.trim();
+    if path.is_empty() {
+        return Err(ConfigError::Parse {
+            source_name: format!("--set {expr}"),
+            message: "empty field path".into(),
+        });
+    }
+    let mut node = tree;
+    let parts: Vec<&str> = path.split('.').collect();
+    for (i, key) in parts.iter().enumerate() {
+        let here = parts[..=i].join(".");
+        let obj = match node {
+            Value::Object(m) => m,
+            _ => {
+                return Err(ConfigError::UnknownField {
+                    field: here,
+                    hint: format!(" ({} is not a table)", parts[..i].join(".")),
+                });
+            }
+        };
+        if !obj.contains_key(*key) {
+            let mut keys: Vec<&String> = obj.keys().collect();
+            keys.sort();
+            let keys: Vec<String> = keys.iter().map(|k| format!("`{k}`")).collect();
+            return Err(ConfigError::UnknownField {
+                field: here,
+                hint: format!(", expected one of {}", keys.join(", ")),
+            });
+        }
+        node = obj.get_mut(*key).ok_or_else(|| ConfigError::UnknownField {
+            field: path.to_string(),
+            hint: String::new(),
+        })?;
+    }
+    *node = parse_override_value(value);
+    Ok(())
+}
+
+/// Deserialize a value tree into `T`, reporting the dotted path of any bad or unknown field.
+fn from_value<T: DeserializeOwned>(value: Value, source_name: &str) -> Result<T, ConfigError> {
+    serde_path_to_error::deserialize::<_, T>(value).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner().to_string();
+        if let Some(rest) = inner.strip_prefix("unknown field ") {
+            // rest looks like "`name`, expected one of `a`, `b`"
+            let (name, hint) = match rest.split_once(',') {
+                Some((n, h)) => (n.trim_matches('`').to_string(), format!(",{h}")),
+                None => (rest.trim_matches('`').to_string(), String::new()),
+            };
+            let field = if path == "." || path.is_empty() {
+                name
+            } else if path.ends_with(&name) {
+                path
+            } else {
+                format!("{path}.{name}")
+            };
+            ConfigError::UnknownField { field, hint }
+        } else {
+            ConfigError::Parse {
+                source_name: source_name.to_string(),
+                message: if path == "." {
+                    inner
+                } else {
+                    format!("{path}: {inner}")
+                },
+            }
+        }
+    })
+}
+
+/// Load a configuration: `T::default()`, merged with `file` if given, then each override in turn,
+/// then validated.
+pub fn load<T>(file: Option<&Path>, overrides: &[String]) -> Result<T, ConfigError>
+where
+    T: Serialize + DeserializeOwned + Default + Validate,
+{
+    let mut tree = default_tree::<T>()?;
+    let mut source = "defaults".to_string();
+    if let Some(path) = file {
+        let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let name = path.display().to_string();
+        let over = parse_text(&text, ConfigFormat::from_path(path)?, &name)?;
+        // Deserialise the file alone too, so that a misspelt key is reported even where the
+        // merge would not reveal it; then merge onto the defaults.
+        merge(&mut tree, over);
+        source = name;
+    }
+    load_value_tree(tree, overrides, &source)
+}
+
+/// Load a configuration from an already-parsed value tree (for example a Python dict), merged onto
+/// the defaults, then overrides, then validation.
+pub fn load_value<T>(value: Value, overrides: &[String]) -> Result<T, ConfigError>
+where
+    T: Serialize + DeserializeOwned + Default + Validate,
+{
+    let mut tree = default_tree::<T>()?;
+    merge(&mut tree, value);
+    load_value_tree(tree, overrides, "dict")
+}
+
+/// Parse configuration text (TOML or JSON) merged onto the defaults, and validate it.
+pub fn from_str_strict<T>(text: &str, format: ConfigFormat) -> Result<T, ConfigError>
+where
+    T: Serialize + DeserializeOwned + Default + Validate,
+{
+    let over = parse_text(text, format, "text")?;
+    let mut tree = default_tree::<T>()?;
+    merge(&mut tree, over);
+    load_value_tree(tree, &[], "text")
+}
+
+fn default_tree<T: Serialize + Default>() -> Result<Value, ConfigError> {
+    serde_json::to_value(T::default()).map_err(|e| ConfigError::Parse {
+        source_name: "defaults".into(),
+        message: e.to_string(),
+    })
+}
+
+fn load_value_tree<T>(mut tree: Value, overrides: &[String], source: &str) -> Result<T, ConfigError>
+where
+    T: DeserializeOwned + Validate,
+{
+    for expr in overrides {
+        apply_override(&mut tree, expr)?;
+    }
+    let cfg: T = from_value(tree, source)?;
+    cfg.validate()?;
+    Ok(cfg)
+}
+
+/// Serialise a configuration as TOML or JSON text.
+pub fn to_string<T: Serialize>(cfg: &T, format: ConfigFormat) -> Result<String, ConfigError> {
+    let err = |m: String| ConfigError::Parse {
+        source_name: "serialise".into(),
+        message: m,
+    };
+    match format {
+        ConfigFormat::Json => serde_json::to_string_pretty(cfg).map_err(|e| err(e.to_string())),
+        ConfigFormat::Toml => toml::to_string_pretty(cfg).map_err(|e| err(e.to_string())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::validate::in_range;
+    use serde::Deserialize;
+
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields, default)]
+    struct Inner {
+        speed_m_s: f64,
+        count: usize,
+    }
+    impl Default for Inner {
+        fn default() -> Self {
+            Inner {
+                speed_m_s: 11.0,
+                count: 3,
+            }
+        }
+    }
+
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+    #[serde(deny_unknown_fields, default)]
+    struct Outer {
+        wind: Inner,
+        name: String,
+    }
+    impl Validate for Outer {
+        fn validate(&self) -> Result<(), ConfigError> {
+            in_range("wind.speed_m_s", self.wind.speed_m_s, 0.0, 70.0, "m/s")
+        }
+    }
+
+    #[test]
+    fn defaults_file_and_overrides() {
+        let dir = std::env::temp_dir().join(format!("wt-core-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("a.toml");
+        std::fs::write(&f, "[wind]\nspeed_m_s = 9.0\n").unwrap();
+        let c: Outer = load(Some(&f), &["wind.count=4".into(), "name=abc".into()]).unwrap();
+        assert_eq!(c.wind.speed_m_s, 9.0);
+        assert_eq!(c.wind.count, 4);
+        assert_eq!(c.name, "abc");
+    }
+
+    #[test]
+    fn misspelt_key_is_named() {
+        let e =
+            from_str_strict::<Outer>("[wind]\nsped_m_s = 9.0\n", ConfigFormat::Toml).unwrap_err();
+        let s = e.to_string();
+        assert!(s.contains("wind.sped_m_s"), "{s}");
+        assert!(s.contains("speed_m_s"), "{s}");
+        let e = load::<Outer>(None, &["wind.cont=3".into()]).unwrap_err();
+        assert!(e.to_string().contains("wind.cont"), "{e}");
+    }
+
+    #[test]
+    fn out_of_range_and_wrong_type() {
+        let e = load::<Outer>(None, &["wind.speed_m_s=100".into()]).unwrap_err();
+        assert!(e.to_string().contains("wind.speed_m_s = 100"), "{e}");
+        let e = from_str_strict::<Outer>(r#"{"wind": {"count": "x"}}"#, ConfigFormat::Json)
+            .unwrap_err();
+        assert!(e.to_string().contains("wind.count"), "{e}");
+    }
+
+    #[test]
+    fn round_trip_toml_and_json() {
+        let c = Outer::default();
+        for f in [ConfigFormat::Toml, ConfigFormat::Json] {
+            let s = to_string(&c, f).unwrap();
+            let back: Outer = from_str_strict(&s, f).unwrap();
+            assert_eq!(back, c);
+        }
+    }
+}

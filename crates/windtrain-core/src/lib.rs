@@ -1,0 +1,19 @@
+//! Shared pieces of windtrain that every stage uses and that hold no physics.
+//!
+//! - [`config`]: strict loading of serde configuration structs from TOML or JSON, with
+//!   `path.to.field=value` overrides validated exactly like a file.
+//! - [`validate`]: the [`Validate`] trait and range checks whose errors name the field, its
+//!   value and the allowed range.
+//! - [`progress`]: a progress counter and cancel flag shared between a long computation and
+//!   whoever shows progress (the CLI's bar, the Python module's tqdm, Ctrl-C handlers).
+//! - [`threads`]: running a computation on a rayon pool of a chosen size.
+
+pub mod config;
+pub mod progress;
+pub mod threads;
+pub mod validate;
+
+pub use config::{ConfigFormat, apply_override, from_str_strict, load, load_value, to_string};
+pub use progress::{Cancelled, Progress};
+pub use threads::with_threads;
+pub use validate::{ConfigError, Validate};

@@ -1,0 +1,62 @@
+//! Command-line interface: one subcommand per stage and for the whole study.
+//!
+//! Conventions every command keeps: `--config FILE` (TOML or JSON), repeatable
+//! `--set path.to.field=value` overrides validated exactly like the file, `--format json` for a
+//! machine-readable summary on stdout, `--threads N` and `--seed N` where they apply. Bad input
+//! ends with a one-line message on stderr and a non-zero exit code.
+
+mod aero;
+mod common;
+mod config;
+mod gear;
+mod study;
+mod wind;
+
+use clap::{Parser, Subcommand};
+
+/// windtrain: turbulent wind -> BEM rotor -> herringbone planetary gearbox.
+#[derive(Debug, Parser)]
+#[command(name = "windtrain", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print or check scenario configuration (the paper's defaults, TOML or JSON).
+    Config(config::Args),
+    /// Generate a turbulent wind field (.bts, .npz or a HAWC2 folder).
+    Wind(wind::Args),
+    /// Steady rotor operating points and Cp/Ct/Cq tables.
+    Rotor(aero::RotorArgs),
+    /// Time-marching rotor aerodynamics through a wind field: hub torque and thrust in time.
+    Aero(aero::AeroArgs),
+    /// Herringbone planetary gear model: modes, static load sharing, time simulation.
+    Gear(gear::Args),
+    /// Run one scenario end to end: wind -> aero -> gear, writing time series and a summary.
+    Run(study::RunArgs),
+    /// Run the paper's analyses on the default scenario and write report.html and summary.json.
+    Paper(study::PaperArgs),
+}
+
+/// Parse the command line, run the command, and turn any error into a one-line message.
+pub fn main() -> std::process::ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Config(a) => config::run(a),
+        Command::Wind(a) => wind::run(a),
+        Command::Rotor(a) => aero::run_rotor(a),
+        Command::Aero(a) => aero::run_aero(a),
+        Command::Gear(a) => gear::run(a),
+        Command::Run(a) => study::run(a),
+        Command::Paper(a) => study::paper(a),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("windtrain: error: {e}");
+            std::process::ExitCode::from(e.exit_code())
+        }
+    }
+}
