@@ -1,0 +1,10 @@
+//! Criterion benches of the aero stage (filled in with the stage; see docs/performance.md).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn placeholder(c: &mut Criterion) {
+    c.bench_function("aero_placeholder", |b| b.iter(|| std::hint::black_box(1.0_f64).sqrt()));
+}
+
+criterion_group!(benches, placeholder);
+criterion_main!(benches);
