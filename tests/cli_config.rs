@@ -25,8 +25,15 @@ fn help_lists_every_subcommand() {
 
 #[test]
 fn print_default_round_trips_through_a_file() {
-    let out = windtrain().args(["config", "--print-default"]).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = windtrain()
+        .args(["config", "--print-default"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "default.toml", &String::from_utf8_lossy(&out.stdout));
     let check = windtrain()
@@ -34,26 +41,45 @@ fn print_default_round_trips_through_a_file() {
         .arg(&p)
         .output()
         .unwrap();
-    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
     // JSON works the same way.
     let out = windtrain()
         .args(["config", "--print-default", "--syntax", "json"])
         .output()
         .unwrap();
     let p = write(&dir, "default.json", &String::from_utf8_lossy(&out.stdout));
-    let check = windtrain().args(["config", "--config"]).arg(&p).output().unwrap();
-    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
+    let check = windtrain()
+        .args(["config", "--config"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert!(
+        check.status.success(),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
 }
 
 #[test]
 fn misspelt_key_is_an_error_naming_it() {
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "typo.toml", "[simulation]\nduraton_s = 10.0\n");
-    let out = windtrain().args(["config", "--config"]).arg(&p).output().unwrap();
+    let out = windtrain()
+        .args(["config", "--config"])
+        .arg(&p)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("simulation.duraton_s"), "{err}");
-    assert!(err.contains("duration_s"), "the message should list the expected keys: {err}");
+    assert!(
+        err.contains("duration_s"),
+        "the message should list the expected keys: {err}"
+    );
     assert_eq!(err.trim_end().lines().count(), 1, "one-line message: {err}");
     // The same typo through --set.
     let out = windtrain()
@@ -68,7 +94,11 @@ fn misspelt_key_is_an_error_naming_it() {
 fn out_of_range_value_names_field_value_and_range() {
     let dir = tempfile::tempdir().unwrap();
     let p = write(&dir, "bad.json", r#"{"simulation": {"duration_s": -5.0}}"#);
-    let out = windtrain().args(["config", "--config"]).arg(&p).output().unwrap();
+    let out = windtrain()
+        .args(["config", "--config"])
+        .arg(&p)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("simulation.duration_s = -5"), "{err}");
