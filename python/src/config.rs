@@ -1,0 +1,445 @@
+//! Configuration classes: a frozen Python class around each serde configuration struct.
+//!
+//! Every class is made by [`config_class!`] and behaves the same way:
+//!
+//! - `Cls(**fields)`: keyword-only; the paper's defaults with the given top-level fields replaced
+//!   (a nested section may be given as a dict, which is merged onto its defaults);
+//! - `Cls.from_dict(d)`, `Cls.from_toml(path, overrides=[...])`, `Cls.from_toml_str(text)`,
+//!   `cfg.to_dict()`, `cfg.to_toml()`, `cfg.replace(**fields)`;
+//! - attribute access to the top-level fields (`cfg.hub_height_m`; nested sections come back as
+//!   dicts);
+//! - `==`, `hash`, a `repr` listing what differs from the defaults (so `eval(repr(cfg)) == cfg`),
+//!   `copy`, and pickling through the serde state (JSON bytes).
+//!
+//! Loading goes through `windtrain_core::{load, load_value, from_str_strict}`: the same
+//! deserialisation and validation as the CLI, so the error messages are identical.
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use serde_json::Value;
+use windtrain::core::{ConfigFormat, Validate};
+
+use crate::errors::{IntoPyErr, PyResultExt};
+
+/// Merge `over` into `base`: objects recursively, anything else replaced; an object whose `kind`
+/// tag differs replaces the old one (the rule windtrain-core's loader applies).
+pub fn merge(base: &mut Value, over: Value) {
+    match (base, over) {
+        (Value::Object(b), Value::Object(o)) => {
+            let tags_differ =
+                matches!((b.get("kind"), o.get("kind")), (Some(x), Some(y)) if x != y);
+            if tags_differ {
+                *b = o;
+                return;
+            }
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o,
+    }
+}
+
+/// A Python object (dict, list, number, string, bool) as a JSON value tree; `what` names the
+/// argument in the error message.
+pub fn to_value(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
+    pythonize::depythonize::<Value>(obj).map_err(|e| {
+        crate::errors::config_error(
+            Some(what),
+            format!("{what}: cannot be read as configuration: {e}"),
+        )
+    })
+}
+
+/// A configuration as a JSON value tree.
+pub fn tree<T: Serialize>(cfg: &T) -> PyResult<Value> {
+    serde_json::to_value(cfg).map_err(|e| crate::errors::config_error(None, e.to_string()))
+}
+
+/// Load a configuration from `base` (a full tree) with `over` merged on top, validated exactly as
+/// the CLI validates (defaults + tree, strict field names, ranges).
+pub fn load_over<T>(base: Value, over: Option<Value>) -> PyResult<T>
+where
+    T: Serialize + DeserializeOwned + Default + Validate,
+{
+    let mut t = base;
+    if let Some(o) = over {
+        merge(&mut t, o);
+    }
+    windtrain::core::load_value::<T>(t, &[]).py_err()
+}
+
+/// Keyword arguments as a value tree (empty object when there are none).
+pub fn kwargs_value(kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<Value> {
+    match kwargs {
+        Some(d) => to_value(d.as_any(), "keyword arguments"),
+        None => Ok(Value::Object(Default::default())),
+    }
+}
+
+/// Strict pickle state back to a configuration (JSON bytes, validated).
+pub fn from_state<T>(state: &[u8]) -> PyResult<T>
+where
+    T: DeserializeOwned + Validate,
+{
+    let cfg: T = serde_json::from_slice(state)
+        .map_err(|e| crate::errors::config_error(None, format!("pickle state: {e}")))?;
+    cfg.validate().py_err()?;
+    Ok(cfg)
+}
+
+/// The pickle state of a configuration (JSON bytes).
+pub fn state<T: Serialize>(cfg: &T) -> PyResult<Vec<u8>> {
+    serde_json::to_vec(cfg).map_err(|e| crate::errors::config_error(None, e.to_string()))
+}
+
+/// TOML text of a configuration.
+pub fn toml_text<T: Serialize>(cfg: &T) -> PyResult<String> {
+    windtrain::core::to_string(cfg, ConfigFormat::Toml).py_err()
+}
+
+/// Python literal text of a JSON value (for `repr`): dicts, lists, floats, ints, strings, bools.
+pub fn py_literal(v: &Value) -> String {
+    match v {
+        Value::Null => "None".into(),
+        Value::Bool(b) => if *b { "True" } else { "False" }.into(),
+        Value::Number(n) => {
+            if let Some(f) = n.as_f64().filter(|_| n.is_f64()) {
+                // Rust's shortest round-trip float text, with a decimal point so it reads as float.
+                let s = format!("{f:?}");
+                if f.is_finite() {
+                    s
+                } else {
+                    format!("float('{s}')")
+                }
+            } else {
+                n.to_string()
+            }
+        }
+        Value::String(s) => format!("'{}'", s.replace('\\', "\\\\").replace('\'', "\\'")),
+        Value::Array(a) => {
+            let items: Vec<String> = a.iter().map(py_literal).collect();
+            format!("[{}]", items.join(", "))
+        }
+        Value::Object(o) => {
+            let items: Vec<String> = o
+                .iter()
+                .map(|(k, v)| format!("'{k}': {}", py_literal(v)))
+                .collect();
+            format!("{{{}}}", items.join(", "))
+        }
+    }
+}
+
+/// The top-level fields of `cfg` that differ from `T::default()`, as `name=value` keyword text.
+pub fn repr_of<T: Serialize + Default>(name: &str, cfg: &T) -> String {
+    let (Ok(Value::Object(now)), Ok(Value::Object(def))) = (
+        serde_json::to_value(cfg),
+        serde_json::to_value(T::default()),
+    ) else {
+        return format!("{name}(...)");
+    };
+    let parts: Vec<String> = now
+        .iter()
+        .filter(|(k, v)| def.get(*k) != Some(*v))
+        .map(|(k, v)| format!("{k}={}", py_literal(&diff_value(v, def.get(k)))))
+        .collect();
+    format!("{name}({})", parts.join(", "))
+}
+
+/// The part of `now` that differs from `def` (objects recursively; a changed `kind` keeps all).
+fn diff_value(now: &Value, def: Option<&Value>) -> Value {
+    match (now, def) {
+        (Value::Object(n), Some(Value::Object(d))) if n.get("kind") == d.get("kind") => {
+            let mut out = serde_json::Map::new();
+            for (k, v) in n {
+                if d.get(k) != Some(v) {
+                    out.insert(k.clone(), diff_value(v, d.get(k)));
+                }
+            }
+            Value::Object(out)
+        }
+        _ => now.clone(),
+    }
+}
+
+/// One top-level field of a configuration as a Python object, or `AttributeError`.
+pub fn get_field<'py, T: Serialize>(
+    py: Python<'py>,
+    cfg: &T,
+    class: &str,
+    name: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let v = tree(cfg)?;
+    match v.get(name) {
+        Some(f) => pythonize::pythonize(py, f).map_err(IntoPyErr::into_py_err),
+        None => Err(pyo3::exceptions::PyAttributeError::new_err(format!(
+            "'{class}' has no field '{name}'"
+        ))),
+    }
+}
+
+/// A field by dotted path (`"simulation.seed"`) as a Python object, or `KeyError`.
+pub fn get_path<'py, T: Serialize>(
+    py: Python<'py>,
+    cfg: &T,
+    path: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let v = tree(cfg)?;
+    let mut node = &v;
+    for key in path.split('.') {
+        node = node.get(key).ok_or_else(|| {
+            pyo3::exceptions::PyKeyError::new_err(format!("no field '{path}' (at '{key}')"))
+        })?;
+    }
+    pythonize::pythonize(py, node).map_err(IntoPyErr::into_py_err)
+}
+
+/// Names of the top-level fields of a configuration.
+pub fn field_names<T: Serialize>(cfg: &T) -> Vec<String> {
+    match serde_json::to_value(cfg) {
+        Ok(Value::Object(m)) => m.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// Stable hash of a configuration's serde state.
+pub fn hash_of<T: Serialize>(cfg: &T) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    serde_json::to_vec(cfg).unwrap_or_default().hash(&mut h);
+    h.finish()
+}
+
+/// Make the error of a configuration loaded from a file (or text) a Python exception.
+pub fn load_file<T>(path: &std::path::Path, overrides: &[String]) -> PyResult<T>
+where
+    T: Serialize + DeserializeOwned + Default + Validate,
+{
+    windtrain::core::load::<T>(Some(path), overrides).py_err()
+}
+
+/// Parse TOML text merged onto the defaults, validated.
+pub fn load_toml_str<T>(text: &str) -> PyResult<T>
+where
+    T: Serialize + DeserializeOwned + Default + Validate,
+{
+    windtrain::core::from_str_strict::<T>(text, ConfigFormat::Toml).py_err()
+}
+
+/// Define a frozen Python configuration class around a serde configuration struct.
+///
+/// `config_class!(PyWindConfig, "WindConfig", windtrain::wind::WindConfig)` makes the class
+/// `windtrain._windtrain.WindConfig` with the behaviour described in this module's docs.
+#[macro_export]
+macro_rules! config_class {
+    ($py_ty:ident, $name:literal, $rust:ty) => {
+        #[doc = concat!("Configuration `", $name, "` (paper defaults; keyword-only fields).")]
+        #[pyclass(module = "windtrain._windtrain", name = $name, frozen)]
+        #[derive(Clone)]
+        pub struct $py_ty {
+            /// The validated Rust configuration.
+            pub inner: $rust,
+        }
+
+        #[pymethods]
+        impl $py_ty {
+            #[new]
+            #[pyo3(signature = (**fields))]
+            fn py_new(fields: Option<&Bound<'_, pyo3::types::PyDict>>) -> PyResult<Self> {
+                $crate::errors::guard(|| {
+                    let over = $crate::config::kwargs_value(fields)?;
+                    let base = $crate::config::tree(&<$rust>::default())?;
+                    Ok(Self {
+                        inner: $crate::config::load_over::<$rust>(base, Some(over))?,
+                    })
+                })
+            }
+
+            /// From a dict (merged onto the paper's defaults; unknown keys are errors).
+            #[classmethod]
+            fn from_dict(
+                _cls: &Bound<'_, pyo3::types::PyType>,
+                d: &Bound<'_, PyAny>,
+            ) -> PyResult<Self> {
+                $crate::errors::guard(|| {
+                    let over = $crate::config::to_value(d, "d")?;
+                    let base = $crate::config::tree(&<$rust>::default())?;
+                    Ok(Self {
+                        inner: $crate::config::load_over::<$rust>(base, Some(over))?,
+                    })
+                })
+            }
+
+            /// From a TOML or JSON file, with optional `path.to.field=value` overrides (as the
+            /// CLI's `--config FILE --set ...`).
+            #[classmethod]
+            #[pyo3(signature = (path, *, overrides = None))]
+            fn from_toml(
+                _cls: &Bound<'_, pyo3::types::PyType>,
+                path: std::path::PathBuf,
+                overrides: Option<Vec<String>>,
+            ) -> PyResult<Self> {
+                $crate::errors::guard(|| {
+                    Ok(Self {
+                        inner: $crate::config::load_file::<$rust>(
+                            &path,
+                            &overrides.unwrap_or_default(),
+                        )?,
+                    })
+                })
+            }
+
+            /// From TOML text merged onto the paper's defaults.
+            #[classmethod]
+            fn from_toml_str(_cls: &Bound<'_, pyo3::types::PyType>, text: &str) -> PyResult<Self> {
+                $crate::errors::guard(|| {
+                    Ok(Self {
+                        inner: $crate::config::load_toml_str::<$rust>(text)?,
+                    })
+                })
+            }
+
+            /// Every field as a dict (nested sections as dicts), SI units as named.
+            fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+                use $crate::errors::PyResultExt;
+                pythonize::pythonize(py, &self.inner).py_err()
+            }
+
+            /// Every field as TOML text (loadable by `from_toml_str` and the CLI's `--config`).
+            fn to_toml(&self) -> PyResult<String> {
+                $crate::config::toml_text(&self.inner)
+            }
+
+            /// A copy with the given top-level fields replaced (nested dicts are merged).
+            #[pyo3(signature = (**fields))]
+            fn replace(&self, fields: Option<&Bound<'_, pyo3::types::PyDict>>) -> PyResult<Self> {
+                $crate::errors::guard(|| {
+                    let over = $crate::config::kwargs_value(fields)?;
+                    let base = $crate::config::tree(&self.inner)?;
+                    Ok(Self {
+                        inner: $crate::config::load_over::<$rust>(base, Some(over))?,
+                    })
+                })
+            }
+
+            /// Names of the top-level fields.
+            #[classattr]
+            fn fields() -> Vec<String> {
+                $crate::config::field_names(&<$rust>::default())
+            }
+
+            fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+                $crate::config::get_field(py, &self.inner, $name, name)
+            }
+
+            fn __getitem__<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
+                $crate::config::get_path(py, &self.inner, path)
+            }
+
+            fn __dir__(&self) -> Vec<String> {
+                let mut v = $crate::config::field_names(&self.inner);
+                v.extend(
+                    [
+                        "from_dict",
+                        "from_toml",
+                        "from_toml_str",
+                        "to_dict",
+                        "to_toml",
+                        "replace",
+                        "fields",
+                    ]
+                    .iter()
+                    .map(|s| s.to_string()),
+                );
+                v
+            }
+
+            fn __repr__(&self) -> String {
+                $crate::config::repr_of($name, &self.inner)
+            }
+
+            fn __str__(&self) -> PyResult<String> {
+                $crate::config::toml_text(&self.inner)
+            }
+
+            fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+                match other.cast::<Self>() {
+                    Ok(o) => o.get().inner == self.inner,
+                    Err(_) => false,
+                }
+            }
+
+            fn __hash__(&self) -> u64 {
+                $crate::config::hash_of(&self.inner)
+            }
+
+            fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+                slf
+            }
+
+            fn __deepcopy__<'py>(
+                slf: PyRef<'py, Self>,
+                _memo: &Bound<'py, PyAny>,
+            ) -> PyRef<'py, Self> {
+                slf
+            }
+
+            fn __reduce__<'py>(
+                slf: &Bound<'py, Self>,
+            ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
+                let py = slf.py();
+                let st = $crate::config::state(&slf.get().inner)?;
+                Ok((
+                    slf.get_type().getattr("_from_state")?,
+                    (pyo3::types::PyBytes::new(py, &st),),
+                ))
+            }
+
+            /// Rebuild from pickle state (JSON bytes); used by `pickle`.
+            #[staticmethod]
+            fn _from_state(state: &[u8]) -> PyResult<Self> {
+                Ok(Self {
+                    inner: $crate::config::from_state::<$rust>(state)?,
+                })
+            }
+        }
+
+        impl $py_ty {
+            /// The configuration given as this class, a dict, or `None` (defaults), for function
+            /// arguments; `what` names the argument in errors.
+            #[allow(dead_code)]
+            pub fn extract_arg(obj: Option<&Bound<'_, PyAny>>, what: &str) -> PyResult<$rust> {
+                match obj {
+                    None => Ok(<$rust>::default()),
+                    Some(o) if o.is_none() => Ok(<$rust>::default()),
+                    Some(o) => {
+                        if let Ok(c) = o.cast::<Self>() {
+                            return Ok(c.get().inner.clone());
+                        }
+                        if o.is_instance_of::<pyo3::types::PyDict>() {
+                            let over = $crate::config::to_value(o, what)?;
+                            let base = $crate::config::tree(&<$rust>::default())?;
+                            return $crate::config::load_over::<$rust>(base, Some(over));
+                        }
+                        Err($crate::errors::config_error(
+                            Some(what),
+                            format!(
+                                "{what} must be a {} or a dict, not {}",
+                                $name,
+                                o.get_type().name()?
+                            ),
+                        ))
+                    }
+                }
+            }
+        }
+    };
+}

@@ -1,0 +1,168 @@
+//! Long calls: run Rust work without the GIL on a per-call rayon pool, with an optional tqdm bar
+//! and Ctrl-C turned into cancellation.
+//!
+//! The work runs on a scoped worker thread inside `windtrain_core::with_threads(n_threads, ..)`.
+//! The calling (main) thread waits with the GIL released and wakes every [`POLL`] to update the
+//! progress bar and call `py.check_signals()`. A pending `KeyboardInterrupt` (or any exception a
+//! signal handler raises) sets the shared `Progress`'s cancel flag; the worker stops at its next
+//! `progress.check()`, the thread is joined, and the Python exception is raised. A panic in the
+//! worker becomes a `WindtrainError` (never a `PanicException`).
+
+use std::sync::mpsc;
+use std::time::Duration;
+
+use pyo3::prelude::*;
+use windtrain::core::Progress;
+
+use crate::errors::{argument_error, panic_error};
+
+/// How often the waiting thread wakes to update the bar and check for Ctrl-C.
+const POLL: Duration = Duration::from_millis(50);
+
+/// Largest thread count accepted for `n_threads` (the CLI's `--threads` bound).
+const MAX_THREADS: i64 = 1024;
+
+/// Validate an `n_threads` argument: `None` means the environment's choice (`RAYON_NUM_THREADS`,
+/// else `OMP_NUM_THREADS` as Ray and Dask set it, else every core).
+pub fn threads_arg(n_threads: Option<i64>) -> PyResult<Option<usize>> {
+    match n_threads {
+        Some(n) if (1..=MAX_THREADS).contains(&n) => Ok(Some(n as usize)),
+        Some(n) => Err(argument_error("n_threads", n, "[1, 1024] or None")),
+        None => {
+            if std::env::var_os("RAYON_NUM_THREADS").is_some() {
+                return Ok(None);
+            }
+            Ok(std::env::var("OMP_NUM_THREADS")
+                .ok()
+                .and_then(|s| s.trim().parse::<usize>().ok())
+                .filter(|n| *n >= 1))
+        }
+    }
+}
+
+/// A tqdm bar driven from a [`Progress`].
+struct Bar<'py> {
+    bar: Bound<'py, PyAny>,
+    shown_done: u64,
+    shown_total: u64,
+}
+
+impl<'py> Bar<'py> {
+    fn new(py: Python<'py>, label: &str) -> PyResult<Self> {
+        let tqdm = py
+            .import("tqdm.auto")
+            .map_err(|_| {
+                pyo3::exceptions::PyImportError::new_err(
+                    "progress=True needs tqdm (pip install tqdm, or windtrain[progress])",
+                )
+            })?
+            .getattr("tqdm")?;
+        let kwargs = pyo3::types::PyDict::new(py);
+        kwargs.set_item("desc", label)?;
+        kwargs.set_item("total", py.None())?;
+        let bar = tqdm.call((), Some(&kwargs))?;
+        Ok(Bar {
+            bar,
+            shown_done: 0,
+            shown_total: 0,
+        })
+    }
+
+    fn update(&mut self, progress: &Progress) -> PyResult<()> {
+        let total = progress.total();
+        if total != self.shown_total {
+            self.bar.setattr("total", total)?;
+            self.shown_total = total;
+            self.bar.call_method0("refresh")?;
+        }
+        let done = progress.done();
+        if done > self.shown_done {
+            self.bar.call_method1("update", (done - self.shown_done,))?;
+            self.shown_done = done;
+        }
+        Ok(())
+    }
+
+    fn close(&self) {
+        // Closing a bar only fails if tqdm itself is broken; nothing useful to report then.
+        let _ = self.bar.call_method0("close");
+    }
+}
+
+/// Run `work` without the GIL on a rayon pool of `n_threads`, with an optional progress bar
+/// labelled `label`, honouring Ctrl-C. `work` must not touch Python objects.
+///
+/// Returns the work's own result; a Python exception raised by a signal handler (usually
+/// `KeyboardInterrupt`) is returned as the error after the work has stopped.
+pub fn run<R, F>(
+    py: Python<'_>,
+    label: &str,
+    n_threads: Option<usize>,
+    show_progress: bool,
+    work: F,
+) -> PyResult<R>
+where
+    F: FnOnce(&Progress) -> R + Send,
+    R: Send,
+{
+    let progress = Progress::new();
+    let mut bar = if show_progress {
+        Some(Bar::new(py, label)?)
+    } else {
+        None
+    };
+    let (tx, rx) = mpsc::channel::<()>();
+    let outcome = std::thread::scope(|s| {
+        let progress = &progress;
+        let handle = s.spawn(move || {
+            let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                windtrain::core::with_threads(n_threads, || work(progress))
+            }));
+            // The receiver may be gone if the caller already stopped waiting; nothing to do then.
+            let _ = tx.send(());
+            out
+        });
+        let mut interrupted: Option<PyErr> = None;
+        // The receiver is moved into and out of each detached wait (it is Send, not Sync).
+        let mut rx = rx;
+        loop {
+            let (finished, back) = py.detach(move || {
+                let f = match rx.recv_timeout(POLL) {
+                    Ok(()) | Err(mpsc::RecvTimeoutError::Disconnected) => true,
+                    Err(mpsc::RecvTimeoutError::Timeout) => false,
+                };
+                (f, rx)
+            });
+            rx = back;
+            if let Some(b) = bar.as_mut()
+                && let Err(e) = b.update(progress)
+            {
+                // A broken bar must not lose the computation: stop drawing, keep going.
+                e.print(py);
+                bar = None;
+            }
+            if finished {
+                break;
+            }
+            if let Err(e) = py.check_signals() {
+                progress.cancel();
+                interrupted = Some(e);
+                // Wait for the worker to reach its next check; it cannot outlive the scope.
+                py.detach(move || {
+                    let _ = rx.recv();
+                });
+                break;
+            }
+        }
+        let joined = py.detach(move || handle.join());
+        (joined, interrupted)
+    });
+    if let Some(b) = bar.as_ref() {
+        b.close();
+    }
+    match outcome {
+        (_, Some(err)) => Err(err),
+        (Ok(Ok(r)), None) => Ok(r),
+        (Ok(Err(payload)), None) | (Err(payload), None) => Err(panic_error(payload.as_ref())),
+    }
+}
