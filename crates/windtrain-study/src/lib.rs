@@ -1,7 +1,24 @@
 //! The study: one scenario from wind to rotor to gearbox, and the paper's analyses (sections 3-4).
 //!
-//! Stage 4 of the windtrain pipeline. Work in progress: see issue 6.
+//! Stage 4 of the windtrain pipeline.
+//!
+//! - [`scenario`]: the strict scenario file (wind, turbine, gearbox, simulation, study) and its
+//!   cross-section validation;
+//! - [`timeseries`]: CSV and OpenFAST-style `.out` writers;
+//! - [`loadsharing`]: eqs. 39-40, load sharing from mesh forces and window statistics;
+//! - [`contribution`]: eq. 41, contribution rates (the paper's and a robust definition) and the
+//!   real-time rate of change;
+//! - [`sweep`]: the parallel, resumable sweep driver;
+//! - [`plot`] and [`report`]: SVG figures and the self-contained `report.html`.
 
+pub mod contribution;
+pub mod error;
+pub mod loadsharing;
+pub mod plot;
+pub mod report;
 pub mod scenario;
+pub mod sweep;
+pub mod timeseries;
 
-pub use scenario::{Scenario, SimulationConfig};
+pub use error::StudyError;
+pub use scenario::{PaperConfig, Scenario, SimulationConfig, StudyConfig, SweepAxis};

@@ -1,18 +1,29 @@
 //! The scenario: every input of one run, with the paper's values as defaults.
+//!
+//! A scenario has one section per stage (`wind`, `turbine`, `gearbox`), the run's time settings
+//! (`simulation`) and what to study (`study`). Each quantity lives in exactly one place: the run
+//! duration, the turbulence seed and the output rate are in `simulation` and the pipeline passes
+//! them to every stage; the stage sections therefore do not accept their own copies of those keys
+//! (a file that sets `wind.duration_s` is refused and told to use `simulation.duration_s`).
+//!
+//! Validation runs before any work starts and refuses combinations that cannot be run, naming the
+//! fields: a transient as long as the run, a sweep over a parameter the scenario does not have,
+//! tower shadow with no tower (see [`Scenario::validate`]).
 
 use serde::{Deserialize, Serialize};
-use windtrain_core::validate::{non_negative, positive};
+use serde_json::Value;
+use windtrain_core::validate::{in_range, in_range_usize, non_negative, positive};
 use windtrain_core::{ConfigError, Validate};
 
-/// Time settings of a run.
+/// Time settings of a run, shared by every stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimulationConfig {
     /// Simulated duration, s.
     pub duration_s: f64,
-    /// Initial transient discarded from statistics, s.
+    /// Initial transient discarded from statistics (load sharing, contribution rates), s.
     pub transient_s: f64,
-    /// Output sample rate of time series, Hz.
+    /// Output sample rate of the written time series and of the statistics, Hz.
     pub output_rate_hz: f64,
     /// Turbulence seed.
     pub seed: u64,
@@ -31,12 +42,12 @@ impl Default for SimulationConfig {
 
 impl Validate for SimulationConfig {
     fn validate(&self) -> Result<(), ConfigError> {
-        positive("simulation.duration_s", self.duration_s, "s")?;
-        non_negative("simulation.transient_s", self.transient_s, "s")?;
-        positive("simulation.output_rate_hz", self.output_rate_hz, "Hz")?;
+        positive("duration_s", self.duration_s, "s")?;
+        non_negative("transient_s", self.transient_s, "s")?;
+        in_range("output_rate_hz", self.output_rate_hz, 1e-3, 1e5, "Hz")?;
         if self.transient_s >= self.duration_s {
             return Err(ConfigError::inconsistent(
-                &["simulation.transient_s", "simulation.duration_s"],
+                &["transient_s", "duration_s"],
                 format!(
                     "the transient ({} s) must be shorter than the run ({} s)",
                     self.transient_s, self.duration_s
@@ -47,16 +58,382 @@ impl Validate for SimulationConfig {
     }
 }
 
+/// One axis of a parameter sweep: a dotted scenario path and the values it takes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct SweepAxis {
+    /// Dotted path of a numeric scenario field, e.g. `gearbox.sun_support_n_per_m`.
+    pub parameter: String,
+    /// Values the parameter takes (in the field's own unit).
+    pub values: Vec<f64>,
+}
+
+/// Settings of `windtrain paper`: resolution of the paper's analyses (sections 3-4).
+///
+/// The defaults are sized so the whole report runs in a few minutes on two cores;
+/// [`PaperConfig::full`] gives the paper's resolution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PaperConfig {
+    /// Duration of each stiffness-grid and one-factor-table case (figs 12-15, tables 3-4), s.
+    pub case_duration_s: f64,
+    /// Transient discarded in those cases, s.
+    pub case_transient_s: f64,
+    /// Points per axis of the (K_s, K_p) and (K_r, K_p) grids, log-spaced.
+    pub grid_points: usize,
+    /// Lowest support stiffness of the grids, N/m.
+    pub grid_min_n_per_m: f64,
+    /// Highest support stiffness of the grids, N/m.
+    pub grid_max_n_per_m: f64,
+    /// Shear exponents of Table 3.
+    pub shear_exponents: Vec<f64>,
+    /// Tower top radii of Table 4, m.
+    pub tower_top_radii_m: Vec<f64>,
+    /// Steady reference inflow of eq. 41's c_t and of figs 18-23, m/s.
+    pub steady_speed_m_s: f64,
+    /// Turbulence seeds per case for the seed spread (beyond the paper).
+    pub seeds: usize,
+    /// Wind-speed bin centres from cut-in to cut-out for the SL-versus-wind table, m/s.
+    pub wind_bins_m_s: Vec<f64>,
+    /// Design load-sharing factor K_gamma the SL values are compared with.
+    pub k_gamma: f64,
+}
+
+impl Default for PaperConfig {
+    fn default() -> Self {
+        PaperConfig {
+            case_duration_s: 4.0,
+            case_transient_s: 1.0,
+            grid_points: 4,
+            grid_min_n_per_m: 1e6,
+            grid_max_n_per_m: 1e9,
+            shear_exponents: vec![0.0, 0.1, 0.14, 0.17, 0.22, 0.32],
+            tower_top_radii_m: vec![0.6, 0.7, 0.8, 1.0],
+            steady_speed_m_s: 11.0,
+            seeds: 3,
+            wind_bins_m_s: vec![4.5, 8.0, 11.0, 15.0, 20.0, 25.0],
+            k_gamma: 1.10,
+        }
+    }
+}
+
+impl PaperConfig {
+    /// The paper's resolution: a 7 x 7 grid (one point per half decade) and longer cases.
+    pub fn full() -> Self {
+        PaperConfig {
+            case_duration_s: 12.0,
+            case_transient_s: 2.0,
+            grid_points: 7,
+            seeds: 6,
+            wind_bins_m_s: vec![4.5, 6.0, 8.0, 10.0, 11.0, 12.0, 14.0, 17.0, 20.0, 25.0],
+            ..PaperConfig::default()
+        }
+    }
+}
+
+impl Validate for PaperConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("case_duration_s", self.case_duration_s, "s")?;
+        non_negative("case_transient_s", self.case_transient_s, "s")?;
+        if self.case_transient_s >= self.case_duration_s {
+            return Err(ConfigError::inconsistent(
+                &["case_transient_s", "case_duration_s"],
+                format!(
+                    "the transient ({} s) must be shorter than the case ({} s)",
+                    self.case_transient_s, self.case_duration_s
+                ),
+            ));
+        }
+        in_range_usize("grid_points", self.grid_points, 2, 50)?;
+        positive("grid_min_n_per_m", self.grid_min_n_per_m, "N/m")?;
+        if self.grid_max_n_per_m <= self.grid_min_n_per_m || !self.grid_max_n_per_m.is_finite() {
+            return Err(ConfigError::out_of_range(
+                "grid_max_n_per_m",
+                self.grid_max_n_per_m,
+                &format!("({}, inf) N/m", self.grid_min_n_per_m),
+            ));
+        }
+        for (i, a) in self.shear_exponents.iter().enumerate() {
+            in_range(&format!("shear_exponents[{i}]"), *a, 0.0, 1.0, "")?;
+        }
+        for (i, r) in self.tower_top_radii_m.iter().enumerate() {
+            positive(&format!("tower_top_radii_m[{i}]"), *r, "m")?;
+        }
+        in_range("steady_speed_m_s", self.steady_speed_m_s, 0.5, 70.0, "m/s")?;
+        in_range_usize("seeds", self.seeds, 1, 1000)?;
+        for (i, v) in self.wind_bins_m_s.iter().enumerate() {
+            in_range(&format!("wind_bins_m_s[{i}]"), *v, 0.5, 70.0, "m/s")?;
+        }
+        in_range("k_gamma", self.k_gamma, 1.0, 3.0, "")?;
+        Ok(())
+    }
+}
+
+/// What to study beyond one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct StudyConfig {
+    /// Sweep axes; `windtrain run` runs their Cartesian product (empty: a single run).
+    pub sweep: Vec<SweepAxis>,
+    /// Resolution of `windtrain paper`.
+    pub paper: PaperConfig,
+}
+
 /// Every input of one run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
-    /// Durations, output rate and seed.
+    /// Duration, transient, output rate and seed, passed to every stage.
     pub simulation: SimulationConfig,
+    /// Sweeps and the paper report's resolution.
+    pub study: StudyConfig,
 }
 
 impl Validate for Scenario {
     fn validate(&self) -> Result<(), ConfigError> {
-        self.simulation.validate()
+        self.simulation
+            .validate()
+            .map_err(|e| e.prefixed("simulation"))?;
+        self.study
+            .paper
+            .validate()
+            .map_err(|e| e.prefixed("study.paper"))?;
+        self.validate_sweeps()?;
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// The scenario as a JSON value tree (the form sweeps edit).
+    pub fn to_value(&self) -> Result<Value, ConfigError> {
+        serde_json::to_value(self).map_err(|e| ConfigError::Parse {
+            source_name: "scenario".into(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Every sweep axis must name an existing numeric field and give finite values.
+    fn validate_sweeps(&self) -> Result<(), ConfigError> {
+        let tree = self.to_value()?;
+        for (i, axis) in self.study.sweep.iter().enumerate() {
+            let field = format!("study.sweep[{i}].parameter");
+            if axis.parameter.starts_with("study.") {
+                return Err(ConfigError::inconsistent(
+                    &[&field],
+                    format!(
+                        "cannot sweep over `{}`: the study section itself",
+                        axis.parameter
+                    ),
+                ));
+            }
+            match lookup(&tree, &axis.parameter) {
+                Some(Value::Number(_)) => {}
+                Some(_) => {
+                    return Err(ConfigError::inconsistent(
+                        &[&field],
+                        format!("`{}` is not a numeric field", axis.parameter),
+                    ));
+                }
+                None => {
+                    return Err(ConfigError::inconsistent(
+                        &[&field],
+                        format!(
+                            "the scenario has no parameter `{}` to sweep over",
+                            axis.parameter
+                        ),
+                    ));
+                }
+            }
+            if axis.values.is_empty() {
+                return Err(ConfigError::inconsistent(
+                    &[&format!("study.sweep[{i}].values")],
+                    "a sweep axis needs at least one value",
+                ));
+            }
+            for (j, v) in axis.values.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(ConfigError::out_of_range(
+                        &format!("study.sweep[{i}].values[{j}]"),
+                        v,
+                        "finite numbers",
+                    ));
+                }
+            }
+            // The value must be accepted by the field itself.
+            self.with_values(&[(axis.parameter.clone(), axis.values[0])])?;
+        }
+        Ok(())
+    }
+
+    /// A copy with each `(dotted path, value)` set, re-read strictly and validated (not the sweeps,
+    /// which would recurse). Integer fields take integral values only.
+    pub fn with_values(&self, values: &[(String, f64)]) -> Result<Scenario, ConfigError> {
+        let mut tree = self.to_value()?;
+        for (path, v) in values {
+            set_number(&mut tree, path, *v)?;
+        }
+        let mut s: Scenario = serde_json::from_value(tree).map_err(|e| ConfigError::Parse {
+            source_name: "sweep".into(),
+            message: e.to_string(),
+        })?;
+        let sweeps = std::mem::take(&mut s.study.sweep);
+        s.validate()?;
+        s.study.sweep = sweeps;
+        Ok(s)
+    }
+}
+
+/// The value at a dotted path, if any.
+pub fn lookup<'a>(tree: &'a Value, path: &str) -> Option<&'a Value> {
+    let mut node = tree;
+    for key in path.split('.') {
+        node = node.as_object()?.get(key)?;
+    }
+    Some(node)
+}
+
+/// Set the numeric field at `path` to `v`, keeping integers integral.
+fn set_number(tree: &mut Value, path: &str, v: f64) -> Result<(), ConfigError> {
+    let mut node = tree;
+    for key in path.split('.') {
+        node = node
+            .as_object_mut()
+            .and_then(|m| m.get_mut(key))
+            .ok_or_else(|| ConfigError::UnknownField {
+                field: path.to_string(),
+                hint: " (no such scenario parameter)".into(),
+            })?;
+    }
+    let is_integer = matches!(node, Value::Number(n) if n.is_u64() || n.is_i64());
+    *node = if is_integer {
+        if v.fract() != 0.0 || v < 0.0 {
+            return Err(ConfigError::out_of_range(
+                path,
+                v,
+                "non-negative integers (an integer field)",
+            ));
+        }
+        Value::from(v as u64)
+    } else {
+        serde_json::Number::from_f64(v)
+            .map(Value::Number)
+            .ok_or_else(|| ConfigError::out_of_range(path, v, "finite numbers"))?
+    };
+    Ok(())
+}
+
+/// Serde helpers for a stage section that must not carry keys the scenario owns elsewhere.
+///
+/// The section serialises without those keys; reading a section that contains one is an error
+/// naming the key and where it belongs.
+pub mod section {
+    use serde::de::{DeserializeOwned, Error as _};
+    use serde::ser::Error as _;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+    use serde_json::Value;
+
+    /// Serialise `v` without `keys` (pairs of key and where the value lives instead).
+    pub fn serialize<T: Serialize, S: Serializer>(
+        v: &T,
+        keys: &[(&str, &str)],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        let mut tree = serde_json::to_value(v).map_err(S::Error::custom)?;
+        if let Value::Object(m) = &mut tree {
+            for (k, _) in keys {
+                m.remove(*k);
+            }
+        }
+        tree.serialize(s)
+    }
+
+    /// Read a section, refusing `keys`, filling them from `T::default()`.
+    pub fn deserialize<'de, T, D>(d: D, keys: &[(&str, &str)]) -> Result<T, D::Error>
+    where
+        T: DeserializeOwned + Serialize + Default,
+        D: Deserializer<'de>,
+    {
+        let mut tree = Value::deserialize(d)?;
+        let default = serde_json::to_value(T::default()).map_err(D::Error::custom)?;
+        if let (Value::Object(m), Value::Object(def)) = (&mut tree, default) {
+            for (k, home) in keys {
+                if m.contains_key(*k) {
+                    return Err(D::Error::custom(format!(
+                        "`{k}` is not set here: the scenario takes it from `{home}`"
+                    )));
+                }
+                if let Some(v) = def.get(*k) {
+                    m.insert((*k).to_string(), v.clone());
+                }
+            }
+        }
+        serde_path_to_error::deserialize(tree).map_err(|e| {
+            let path = e.path().to_string();
+            let inner = e.into_inner();
+            if path == "." {
+                D::Error::custom(inner)
+            } else {
+                D::Error::custom(format!("{path}: {inner}"))
+            }
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use windtrain_core::{ConfigFormat, from_str_strict};
+
+    #[test]
+    fn defaults_are_valid_and_round_trip() {
+        let s = Scenario::default();
+        s.validate().unwrap();
+        for f in [ConfigFormat::Toml, ConfigFormat::Json] {
+            let text = windtrain_core::to_string(&s, f).unwrap();
+            let back: Scenario = from_str_strict(&text, f).unwrap();
+            assert_eq!(back, s);
+        }
+    }
+
+    #[test]
+    fn transient_longer_than_run_is_refused_naming_fields() {
+        let e = from_str_strict::<Scenario>(
+            "[simulation]\nduration_s = 5.0\ntransient_s = 6.0\n",
+            ConfigFormat::Toml,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("simulation.transient_s"), "{e}");
+        assert!(e.contains("simulation.duration_s"), "{e}");
+    }
+
+    #[test]
+    fn sweep_over_missing_parameter_is_refused() {
+        let e = from_str_strict::<Scenario>(
+            "[[study.sweep]]\nparameter = \"simulation.no_such_field\"\nvalues = [1.0]\n",
+            ConfigFormat::Toml,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("study.sweep[0].parameter"), "{e}");
+        assert!(e.contains("simulation.no_such_field"), "{e}");
+    }
+
+    #[test]
+    fn with_values_sets_and_validates() {
+        let s = Scenario::default();
+        let t = s
+            .with_values(&[("simulation.duration_s".into(), 7.0)])
+            .unwrap();
+        assert_eq!(t.simulation.duration_s, 7.0);
+        let t = s.with_values(&[("simulation.seed".into(), 9.0)]).unwrap();
+        assert_eq!(t.simulation.seed, 9);
+        assert!(s.with_values(&[("simulation.seed".into(), 1.5)]).is_err());
+        // A value the field refuses is refused with its path.
+        let e = s
+            .with_values(&[("simulation.duration_s".into(), 1.0)])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("simulation.transient_s"), "{e}");
     }
 }

@@ -1,0 +1,221 @@
+//! The sweep driver: many independent cases in parallel, each result written as it completes.
+//!
+//! A sweep is a list of [`SweepCase`]s (for example the Cartesian product of [`SweepAxis`]
+//! values). [`run_sweep`] runs them on the caller's rayon pool; each finished case is written to
+//! `DIR/cases/<id>.json` at once (through a temporary file and a rename), so an interrupted sweep
+//! keeps what it finished. With `resume`, cases whose file exists and describes the same case are
+//! read back instead of recomputed. Results come back in case order, and every case is computed
+//! from its own inputs only, so serial and parallel runs are identical bit for bit.
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use windtrain_core::Progress;
+
+use crate::error::StudyError;
+use crate::scenario::SweepAxis;
+use crate::timeseries::write_json;
+
+/// One case of a sweep: a stable id and the parameter values that define it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepCase {
+    /// Position in the sweep (0-based).
+    pub index: usize,
+    /// File-name-safe id, e.g. `case-0007`.
+    pub id: String,
+    /// `(dotted parameter path, value)` pairs, value in the field's unit.
+    pub values: Vec<(String, f64)>,
+}
+
+/// The Cartesian product of the axes, first axis slowest; no axes gives one case with no values.
+pub fn cartesian(axes: &[SweepAxis]) -> Vec<SweepCase> {
+    let mut combos: Vec<Vec<(String, f64)>> = vec![Vec::new()];
+    for axis in axes {
+        let mut next = Vec::with_capacity(combos.len() * axis.values.len());
+        for c in &combos {
+            for v in &axis.values {
+                let mut c2 = c.clone();
+                c2.push((axis.parameter.clone(), *v));
+                next.push(c2);
+            }
+        }
+        combos = next;
+    }
+    combos
+        .into_iter()
+        .enumerate()
+        .map(|(index, values)| SweepCase {
+            index,
+            id: format!("case-{index:04}"),
+            values,
+        })
+        .collect()
+}
+
+/// What a case file holds: the case and its result.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct CaseFile<R> {
+    case: SweepCase,
+    result: R,
+}
+
+/// Where the result of `case` is written under `dir`.
+pub fn case_path(dir: &Path, case: &SweepCase) -> PathBuf {
+    dir.join("cases").join(format!("{}.json", case.id))
+}
+
+fn read_case<R: DeserializeOwned>(path: &Path, case: &SweepCase) -> Result<Option<R>, StudyError> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| StudyError::io(path, e))?;
+    let file: CaseFile<R> = serde_json::from_str(&text).map_err(|e| StudyError::Resume {
+        path: path.display().to_string(),
+        message: format!("unreadable case file ({e}); delete it to recompute"),
+    })?;
+    if file.case != *case {
+        return Err(StudyError::Resume {
+            path: path.display().to_string(),
+            message: format!(
+                "it holds case {:?}, this sweep's {} is {:?}; use a fresh --out folder",
+                file.case.values, case.id, case.values
+            ),
+        });
+    }
+    Ok(Some(file.result))
+}
+
+/// Run every case with `run_case` in parallel (rayon, on the caller's pool).
+///
+/// With `dir`, each result is written to `dir/cases/<id>.json` as soon as it is computed; with
+/// `resume` too, existing matching files are read instead of recomputed. `progress` counts cases;
+/// cancellation stops before the next case starts and returns `Cancelled` (files already written
+/// stay). Results are returned in case order.
+pub fn run_sweep<R, F>(
+    cases: &[SweepCase],
+    dir: Option<&Path>,
+    resume: bool,
+    progress: &Progress,
+    run_case: F,
+) -> Result<Vec<R>, StudyError>
+where
+    R: Serialize + DeserializeOwned + Send,
+    F: Fn(&SweepCase, &Progress) -> Result<R, StudyError> + Sync,
+{
+    progress.set_total(cases.len() as u64);
+    cases
+        .par_iter()
+        .map(|case| {
+            if let (Some(d), true) = (dir, resume)
+                && let Some(r) = read_case::<R>(&case_path(d, case), case)?
+            {
+                progress.advance(1);
+                return Ok(r);
+            }
+            progress.check()?;
+            let result = run_case(case, progress)?;
+            if let Some(d) = dir {
+                let file = CaseFile {
+                    case: case.clone(),
+                    result,
+                };
+                write_json(&case_path(d, case), &file)?;
+                progress.advance(1);
+                return Ok(file.result);
+            }
+            progress.advance(1);
+            Ok(result)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use windtrain_core::with_threads;
+
+    fn axes() -> Vec<SweepAxis> {
+        vec![
+            SweepAxis {
+                parameter: "a".into(),
+                values: vec![1.0, 2.0, 3.0],
+            },
+            SweepAxis {
+                parameter: "b".into(),
+                values: vec![10.0, 20.0],
+            },
+        ]
+    }
+
+    /// A deterministic, moderately expensive function of the case values.
+    fn work(case: &SweepCase, _p: &Progress) -> Result<f64, StudyError> {
+        let a = case.values[0].1;
+        let b = case.values[1].1;
+        Ok((0..2000).map(|k| ((k as f64) * a / b).sin()).sum::<f64>())
+    }
+
+    #[test]
+    fn cartesian_order_and_ids() {
+        let c = cartesian(&axes());
+        assert_eq!(c.len(), 6);
+        assert_eq!(c[1].values, vec![("a".into(), 1.0), ("b".into(), 20.0)]);
+        assert_eq!(c[5].id, "case-0005");
+        assert_eq!(cartesian(&[]).len(), 1);
+    }
+
+    #[test]
+    fn serial_and_parallel_are_identical() {
+        let cases = cartesian(&axes());
+        let p = Progress::new();
+        let one = with_threads(Some(1), || run_sweep(&cases, None, false, &p, work)).unwrap();
+        let p = Progress::new();
+        let two = with_threads(Some(2), || run_sweep(&cases, None, false, &p, work)).unwrap();
+        assert_eq!(one, two);
+        assert_eq!(p.done(), 6);
+    }
+
+    #[test]
+    fn interrupted_then_resumed_equals_uninterrupted() {
+        let dir = std::env::temp_dir().join(format!("wt-study-sweep-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let cases = cartesian(&axes());
+        // Cancel after the third case has been computed (one thread, so the later cases have
+        // not started and the folder is left part-done).
+        let p = Progress::new();
+        let r = with_threads(Some(1), || {
+            run_sweep(&cases, Some(&dir), false, &p, |c, p| {
+                let v = work(c, p)?;
+                if c.index == 2 {
+                    p.cancel();
+                }
+                Ok(v)
+            })
+        });
+        assert!(matches!(r, Err(StudyError::Cancelled(_))));
+        let written = std::fs::read_dir(dir.join("cases")).unwrap().count();
+        assert!((1..6).contains(&written), "{written}");
+        // Resume: finished cases are read, not recomputed (count the recomputations).
+        let recomputed = std::sync::atomic::AtomicUsize::new(0);
+        let p = Progress::new();
+        let resumed = run_sweep(&cases, Some(&dir), true, &p, |c, p| {
+            recomputed.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            work(c, p)
+        })
+        .unwrap();
+        assert_eq!(recomputed.into_inner(), 6 - written);
+        let p = Progress::new();
+        let fresh = run_sweep(&cases, None, false, &p, work).unwrap();
+        assert_eq!(resumed, fresh);
+        // A different sweep in the same folder is refused.
+        let mut other = cases.clone();
+        other[0].values[0].1 = 99.0;
+        let p = Progress::new();
+        assert!(matches!(
+            run_sweep(&other, Some(&dir), true, &p, work),
+            Err(StudyError::Resume { .. })
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
