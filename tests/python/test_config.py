@@ -1,8 +1,8 @@
 """Configuration classes: construction, validation messages, dict/TOML round trips, pickling."""
 
 import copy
+import json
 import pickle
-import subprocess
 
 import pytest
 
@@ -81,3 +81,16 @@ def test_exceptions_pickle_with_their_field():
     assert type(back) is windtrain.ConfigError
     assert str(back) == str(e.value)
     assert back.field == "simulation.duration_s"
+
+
+def test_effective_scenario_equals_the_cli(cli):
+    p = cli.run("config", "--print", "--syntax", "json", "--set", "simulation.seed=7")
+    assert Scenario(simulation={"seed": 7}).to_dict() == json.loads(p.stdout)
+
+
+def test_validation_message_is_the_cli_message(cli):
+    p = cli.run("config", "--set", "simulation.duration_s=-1", check=False)
+    assert p.returncode == 2
+    with pytest.raises(windtrain.ConfigError) as e:
+        Scenario(simulation={"duration_s": -1})
+    assert p.stderr.strip() == f"windtrain: error: {e.value}"

@@ -1,0 +1,56 @@
+"""Shared fixtures: the Rust CLI binary (for results-equal-the-CLI tests) and the repository root."""
+
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _find_cli() -> Path | None:
+    env = os.environ.get("WINDTRAIN_CLI")
+    if env:
+        return Path(env)
+    candidates = [ROOT / "target" / "release" / "windtrain", ROOT / "target" / "debug" / "windtrain"]
+    found = [c for c in candidates if c.is_file() and os.access(c, os.X_OK)]
+    if found:
+        # The most recently built binary is the one matching the current sources.
+        return max(found, key=lambda p: p.stat().st_mtime)
+    which = shutil.which("windtrain")
+    return Path(which) if which else None
+
+
+class Cli:
+    """Run the windtrain CLI and parse its JSON output."""
+
+    def __init__(self, exe: Path):
+        self.exe = exe
+
+    def run(self, *args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
+        p = subprocess.run([str(self.exe), *args], capture_output=True, text=True, timeout=600)
+        if check and p.returncode != 0:
+            raise AssertionError(f"windtrain {' '.join(args)} failed: {p.stderr}")
+        return p
+
+    def json(self, *args: str) -> dict:
+        return json.loads(self.run(*args, "--format", "json", "--quiet").stdout)
+
+
+@pytest.fixture(scope="session")
+def cli() -> Cli:
+    exe = _find_cli()
+    if exe is None:
+        pytest.skip(
+            "the windtrain CLI binary is not built (cargo build, or set WINDTRAIN_CLI); "
+            "the CLI-equality tests need it"
+        )
+    return Cli(exe)
+
+
+@pytest.fixture(scope="session")
+def root() -> Path:
+    return ROOT
