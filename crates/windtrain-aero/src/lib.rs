@@ -1,3 +1,40 @@
 //! Rotor aerodynamics by blade element momentum theory (paper section 2.4, eqs. 37-38, Table 1).
 //!
-//! Stage 2 of the windtrain pipeline. Work in progress: see issue 4.
+//! Stage 2 of the windtrain pipeline: turns the wind field into the aerodynamic torque on the
+//! carrier. Modules, named after the physics:
+//! - [`polar`]: airfoil lift/drag tables and their linear interpolation;
+//! - [`blade`], [`turbine`]: geometry; [`design`]: the reconstructed blade of the paper's rotor;
+//! - [`bem`]: the steady element solution (Ning's residual in phi, Brent, Prandtl, Buhl);
+//! - [`rotor`]: kinematics, integrated loads, steady operating points;
+//! - [`simulate`]: time marching through an [`windtrain_wind::Inflow`], optional Oye inflow;
+//! - [`config`]: [`TurbineConfig`] and [`AeroRunConfig`];
+//! - [`files`]: AeroDyn / OpenFAST / TOML turbine files.
+//!
+//! Angle convention: phi from the rotor plane, torque force coefficient `Cl sin(phi) - Cd cos(phi)`
+//! (see [`bem`]).
+
+// Index loops over (x, y, z) components and element tables read clearer than iterator chains.
+#![allow(clippy::needless_range_loop)]
+
+pub mod bem;
+pub mod blade;
+pub mod config;
+pub mod design;
+pub mod error;
+pub mod files;
+pub mod polar;
+pub mod rotor;
+pub mod simulate;
+pub mod turbine;
+
+pub use bem::{
+    BemSwitches, ElementInput, ElementSolution, ElementStatus, RotorConstants, StatusCounts,
+    solve_element,
+};
+pub use blade::Blade;
+pub use config::{AeroRunConfig, TurbineConfig};
+pub use error::AeroError;
+pub use polar::Polar;
+pub use rotor::{OperatingPoint, SteadyPoint, steady_point};
+pub use simulate::{AeroTimeSeries, ElementRecord, NoValidPhiEvent, simulate};
+pub use turbine::Turbine;

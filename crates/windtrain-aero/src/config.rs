@@ -1,0 +1,167 @@
+//! Configuration of the aerodynamics stage: which turbine, which physics switches, which speed and
+//! pitch ([`TurbineConfig`]), and how a time-marching run is stepped ([`AeroRunConfig`]).
+//! Defaults are the paper's values (Table 1: 11 rpm; pitch 0 and rho 1.225 kg/m^3 by NOTES.md).
+
+use serde::{Deserialize, Serialize};
+use windtrain_core::validate::{in_range, positive};
+use windtrain_core::{ConfigError, Validate};
+
+use crate::{AeroError, Turbine};
+
+/// Which turbine to use and how to run its aerodynamics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TurbineConfig {
+    /// `"paper"`, `"nrel5mw"`, or a path to a turbine file (project TOML or OpenFAST `.fst`).
+    pub kind: String,
+    /// Prandtl tip loss.
+    pub tip_loss: bool,
+    /// Prandtl hub loss.
+    pub hub_loss: bool,
+    /// Buhl's high-induction correction.
+    pub high_induction: bool,
+    /// Rotor speed, rpm.
+    pub rotor_speed_rpm: f64,
+    /// Collective pitch, deg (positive towards feather).
+    pub pitch_deg: f64,
+    /// Air density, kg/m^3.
+    pub rho_kg_m3: f64,
+}
+
+impl Default for TurbineConfig {
+    fn default() -> Self {
+        TurbineConfig {
+            kind: "paper".into(),
+            tip_loss: true,
+            hub_loss: true,
+            high_induction: true,
+            rotor_speed_rpm: 11.0,
+            pitch_deg: 0.0,
+            rho_kg_m3: 1.225,
+        }
+    }
+}
+
+impl Validate for TurbineConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        if self.kind.trim().is_empty() {
+            return Err(ConfigError::out_of_range(
+                "kind",
+                "\"\"",
+                "\"paper\", \"nrel5mw\" or a turbine file path",
+            ));
+        }
+        in_range("rotor_speed_rpm", self.rotor_speed_rpm, 1e-3, 100.0, "rpm")?;
+        in_range("pitch_deg", self.pitch_deg, -30.0, 90.0, "deg")?;
+        in_range("rho_kg_m3", self.rho_kg_m3, 0.5, 2.0, "kg/m^3")?;
+        Ok(())
+    }
+}
+
+impl TurbineConfig {
+    /// Build the turbine: load it by `kind`, then apply the switches, speed, pitch and density.
+    pub fn to_turbine(&self) -> Result<Turbine, AeroError> {
+        self.validate()?;
+        let mut t = match self.kind.as_str() {
+            "paper" => Turbine::paper()?,
+            "nrel5mw" => Turbine::nrel5mw()?,
+            path => crate::files::load_turbine_file(std::path::Path::new(path))?,
+        };
+        t.switches.tip_loss = self.tip_loss;
+        t.switches.hub_loss = self.hub_loss;
+        t.switches.high_induction = self.high_induction;
+        t.rotor_speed_rpm = self.rotor_speed_rpm;
+        t.pitch_rad = self.pitch_deg.to_radians();
+        t.rho_kg_m3 = self.rho_kg_m3;
+        t.validate()?;
+        Ok(t)
+    }
+}
+
+/// How a time-marching run is stepped and what it records.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AeroRunConfig {
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Simulated duration, s (the run has `round(duration/dt) + 1` samples).
+    pub duration_s: f64,
+    /// Inflow time of the first sample, s.
+    pub start_time_s: f64,
+    /// Azimuth of blade 1 at the first sample, deg (0 = pointing up).
+    pub initial_azimuth_deg: f64,
+    /// Oye dynamic inflow (filtered induction) instead of quasi-steady induction.
+    pub dynamic_inflow: bool,
+    /// Record per-element alpha, phi, a, a', W, Cl, Cd, Fn, Ft at every step.
+    pub record_elements: bool,
+}
+
+impl Default for AeroRunConfig {
+    fn default() -> Self {
+        AeroRunConfig {
+            dt_s: 0.01,
+            duration_s: 600.0,
+            start_time_s: 0.0,
+            initial_azimuth_deg: 0.0,
+            dynamic_inflow: false,
+            record_elements: false,
+        }
+    }
+}
+
+impl Validate for AeroRunConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        in_range("dt_s", self.dt_s, 1e-5, 1.0, "s")?;
+        positive("duration_s", self.duration_s, "s")?;
+        in_range("duration_s", self.duration_s, 0.0, 1e6, "s")?;
+        in_range("start_time_s", self.start_time_s, 0.0, 1e6, "s")?;
+        in_range(
+            "initial_azimuth_deg",
+            self.initial_azimuth_deg,
+            -360.0,
+            360.0,
+            "deg",
+        )?;
+        if self.duration_s / self.dt_s > 1e8 {
+            return Err(ConfigError::inconsistent(
+                &["duration_s", "dt_s"],
+                format!(
+                    "{} steps is more than 1e8; lengthen dt_s or shorten duration_s",
+                    self.duration_s / self.dt_s
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_bad_values_named() {
+        assert!(TurbineConfig::default().validate().is_ok());
+        assert!(AeroRunConfig::default().validate().is_ok());
+        let c = TurbineConfig {
+            rotor_speed_rpm: -1.0,
+            ..Default::default()
+        };
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("rotor_speed_rpm")
+        );
+        let c = TurbineConfig {
+            pitch_deg: 120.0,
+            ..Default::default()
+        };
+        assert!(c.validate().unwrap_err().to_string().contains("pitch_deg"));
+        let r = AeroRunConfig {
+            dt_s: 0.0,
+            ..Default::default()
+        };
+        assert!(r.validate().unwrap_err().to_string().contains("dt_s"));
+    }
+}
