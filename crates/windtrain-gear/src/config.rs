@@ -1,0 +1,510 @@
+//! Gearbox and simulation configuration (paper Table 2, plus the parameters the paper leaves out).
+//!
+//! Defaults are the paper's Table 2 values; where the paper is silent the default is the one
+//! recorded in `docs/model-gear.md` (and `NOTES.md`). Stiffness of a support or coupling applies to
+//! each helical half separately; mass and inertia are per member (each half carries half).
+//! Support and coupling damping follow the paper's "0.2 % of the stiffness", read as
+//! C = `support_damping_s` * K with `support_damping_s` = 0.002 s. Mesh damping comes from the
+//! damping ratio through eq. (20).
+
+use serde::{Deserialize, Serialize};
+use windtrain_core::validate::{in_range, in_range_usize, non_negative, positive};
+use windtrain_core::{ConfigError, Validate};
+
+/// How the mesh stiffness is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeshStiffnessModel {
+    /// The given `sun_planet_mesh_n_per_m` / `ring_planet_mesh_n_per_m` (Table 2).
+    #[default]
+    Given,
+    /// ISO 6336-1 method B (c', c_gamma_alpha from the contact ratio) times the face width.
+    Iso6336B,
+}
+
+/// Parameters of the herringbone planetary gearbox (ring fixed, carrier in, sun out).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GearboxConfig {
+    /// Sun teeth z_s (Table 2: 22).
+    pub sun_teeth: usize,
+    /// Planet teeth z_p (Table 2: 41).
+    pub planet_teeth: usize,
+    /// Ring teeth z_r (Table 2: 104); must equal z_s + 2 z_p.
+    pub ring_teeth: usize,
+    /// Number of planets N (paper: 3).
+    pub planet_count: usize,
+    /// Planet position angles psi_i in degrees; empty = equal spacing 360 (i-1)/N.
+    pub planet_angles_deg: Vec<f64>,
+    /// Normal module m_n in metres (Table 2: 16 mm).
+    pub normal_module_m: f64,
+    /// Helix angle beta in degrees (Table 2: 15).
+    pub helix_angle_deg: f64,
+    /// Normal pressure angle alpha_n in degrees (not in the paper; 20).
+    pub normal_pressure_angle_deg: f64,
+    /// Sun mass in kg, whole member (Table 2: 149.6).
+    pub sun_mass_kg: f64,
+    /// Mass of one planet in kg, whole member (Table 2: 517.8).
+    pub planet_mass_kg: f64,
+    /// Ring mass in kg, whole member (Table 2: 671.3).
+    pub ring_mass_kg: f64,
+    /// Carrier mass in kg (Table 2: 275.1).
+    pub carrier_mass_kg: f64,
+    /// Sun polar moment of inertia in kg m^2, whole member (Table 2: 3.7).
+    pub sun_inertia_kg_m2: f64,
+    /// Planet polar moment of inertia in kg m^2, whole member (Table 2: 43.1).
+    pub planet_inertia_kg_m2: f64,
+    /// Ring polar moment of inertia in kg m^2, whole member (Table 2: 527.6).
+    pub ring_inertia_kg_m2: f64,
+    /// Carrier polar moment of inertia in kg m^2 (not in the paper: 0.5 m_c r_c^2 = 37.5).
+    pub carrier_inertia_kg_m2: f64,
+    /// Mesh stiffness source.
+    pub mesh_stiffness_model: MeshStiffnessModel,
+    /// Sun-planet mesh stiffness of the whole herringbone mesh in N/m (Table 2: 2.53e10); each half
+    /// mesh gets half.
+    pub sun_planet_mesh_n_per_m: f64,
+    /// Ring-planet mesh stiffness of the whole herringbone mesh in N/m (Table 2: 3.6e10).
+    pub ring_planet_mesh_n_per_m: f64,
+    /// Face width of one helix b in metres (eq. 18; not in the paper: 0.09 m, from the masses).
+    pub helix_face_width_m: f64,
+    /// Profile shift coefficient of the sun (ISO option; 0).
+    pub sun_profile_shift: f64,
+    /// Profile shift coefficient of the planets (ISO option; 0).
+    pub planet_profile_shift: f64,
+    /// Profile shift coefficient of the ring (ISO option; 0).
+    pub ring_profile_shift: f64,
+    /// Basic rack addendum h_aP / m_n (ISO option; 1.0).
+    pub rack_addendum_coefficient: f64,
+    /// Basic rack dedendum h_fP / m_n (ISO option; 1.25).
+    pub rack_dedendum_coefficient: f64,
+    /// Mesh damping ratio zeta of eq. (20) (paper range 0.03..0.17; default 0.07).
+    pub mesh_damping_ratio: f64,
+    /// Radial and axial support stiffness of each sun half K_s in N/m.
+    pub sun_support_n_per_m: f64,
+    /// Radial and axial planet bearing stiffness (planet half to carrier) K_p in N/m.
+    pub planet_support_n_per_m: f64,
+    /// Radial and axial support stiffness of each ring half K_r in N/m.
+    pub ring_support_n_per_m: f64,
+    /// Radial and axial support stiffness of the carrier K_c in N/m.
+    pub carrier_support_n_per_m: f64,
+    /// Torsional support of each ring half, as a tangential stiffness at the base circle, in N/m.
+    pub ring_torsional_support_n_per_m: f64,
+    /// Left/right axial and torsional coupling stiffness of the sun in N/m (Table 2: 1e8).
+    pub sun_coupling_n_per_m: f64,
+    /// Left/right coupling stiffness of each planet in N/m (Table 2: 1e8).
+    pub planet_coupling_n_per_m: f64,
+    /// Left/right coupling stiffness of the ring in N/m (Table 2: 1e9).
+    pub ring_coupling_n_per_m: f64,
+    /// Support and coupling damping as C = this * K, in seconds (paper: 0.2 % -> 0.002 s).
+    pub support_damping_s: f64,
+    /// Sun-planet transmission-error amplitudes per mesh harmonic l = 1, 2, ... in metres.
+    pub te_sun_planet_m: Vec<f64>,
+    /// Ring-planet transmission-error amplitudes per mesh harmonic in metres.
+    pub te_ring_planet_m: Vec<f64>,
+    /// Initial phase phi_sp of the sun-planet error in rad (eq. 21).
+    pub te_sun_planet_phase_rad: f64,
+    /// Initial phase phi_rp of the ring-planet error in rad (eq. 21).
+    pub te_ring_planet_phase_rad: f64,
+    /// Sun-ring mesh phase difference theta_rs in rad (eq. 21).
+    pub te_sun_ring_phase_rad: f64,
+    /// Left/right stagger gamma_stg in rad per harmonic (eq. 22).
+    pub te_stagger_rad: f64,
+    /// Tangential pin position error of each planet in metres (empty = none).
+    pub planet_position_error_m: Vec<f64>,
+    /// Nominal input power in W (Table 2: 1500 kW).
+    pub input_power_w: f64,
+    /// Carrier (rotor) speed in rpm (paper: 11).
+    pub carrier_speed_rpm: f64,
+}
+
+impl Default for GearboxConfig {
+    fn default() -> Self {
+        GearboxConfig {
+            sun_teeth: 22,
+            planet_teeth: 41,
+            ring_teeth: 104,
+            planet_count: 3,
+            planet_angles_deg: Vec::new(),
+            normal_module_m: 0.016,
+            helix_angle_deg: 15.0,
+            normal_pressure_angle_deg: 20.0,
+            sun_mass_kg: 149.6,
+            planet_mass_kg: 517.8,
+            ring_mass_kg: 671.3,
+            carrier_mass_kg: 275.1,
+            sun_inertia_kg_m2: 3.7,
+            planet_inertia_kg_m2: 43.1,
+            ring_inertia_kg_m2: 527.6,
+            carrier_inertia_kg_m2: 37.5,
+            mesh_stiffness_model: MeshStiffnessModel::Given,
+            sun_planet_mesh_n_per_m: 2.53e10,
+            ring_planet_mesh_n_per_m: 3.6e10,
+            helix_face_width_m: 0.09,
+            sun_profile_shift: 0.0,
+            planet_profile_shift: 0.0,
+            ring_profile_shift: 0.0,
+            rack_addendum_coefficient: 1.0,
+            rack_dedendum_coefficient: 1.25,
+            mesh_damping_ratio: 0.07,
+            sun_support_n_per_m: 1e8,
+            planet_support_n_per_m: 1e8,
+            ring_support_n_per_m: 1e8,
+            carrier_support_n_per_m: 1e8,
+            ring_torsional_support_n_per_m: 1e9,
+            sun_coupling_n_per_m: 1e8,
+            planet_coupling_n_per_m: 1e8,
+            ring_coupling_n_per_m: 1e9,
+            support_damping_s: 0.002,
+            te_sun_planet_m: vec![5e-6],
+            te_ring_planet_m: vec![5e-6],
+            te_sun_planet_phase_rad: 0.0,
+            te_ring_planet_phase_rad: 0.0,
+            te_sun_ring_phase_rad: 0.0,
+            te_stagger_rad: std::f64::consts::FRAC_PI_2,
+            planet_position_error_m: Vec::new(),
+            input_power_w: 1.5e6,
+            carrier_speed_rpm: 11.0,
+        }
+    }
+}
+
+impl GearboxConfig {
+    /// Nominal carrier torque P / Omega_c in N m (1.302e6 for the paper's 1500 kW at 11 rpm).
+    pub fn nominal_carrier_torque_n_m(&self) -> f64 {
+        self.input_power_w / self.carrier_speed_rad_s()
+    }
+
+    /// Carrier speed in rad/s.
+    pub fn carrier_speed_rad_s(&self) -> f64 {
+        self.carrier_speed_rpm * std::f64::consts::PI / 30.0
+    }
+
+    /// Mesh frequency z_r n_c / 60 in Hz (ring fixed).
+    pub fn mesh_frequency_hz(&self) -> f64 {
+        self.ring_teeth as f64 * self.carrier_speed_rpm / 60.0
+    }
+
+    /// Planet position angles psi_i in rad (equal spacing when none are given).
+    pub fn planet_angles_rad(&self) -> Vec<f64> {
+        if self.planet_angles_deg.is_empty() {
+            (0..self.planet_count)
+                .map(|i| 2.0 * std::f64::consts::PI * i as f64 / self.planet_count as f64)
+                .collect()
+        } else {
+            self.planet_angles_deg
+                .iter()
+                .map(|d| d.to_radians())
+                .collect()
+        }
+    }
+
+    /// Whether the planets are equally spaced (no angles given).
+    pub fn equally_spaced(&self) -> bool {
+        self.planet_angles_deg.is_empty()
+    }
+}
+
+impl Validate for GearboxConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        in_range_usize("sun_teeth", self.sun_teeth, 8, 1000)?;
+        in_range_usize("planet_teeth", self.planet_teeth, 8, 1000)?;
+        in_range_usize("ring_teeth", self.ring_teeth, 24, 3000)?;
+        in_range_usize("planet_count", self.planet_count, 2, 12)?;
+        if self.ring_teeth != self.sun_teeth + 2 * self.planet_teeth {
+            return Err(ConfigError::inconsistent(
+                &["sun_teeth", "planet_teeth", "ring_teeth"],
+                format!(
+                    "the set does not close: z_r = {} but z_s + 2 z_p = {}",
+                    self.ring_teeth,
+                    self.sun_teeth + 2 * self.planet_teeth
+                ),
+            ));
+        }
+        if self.planet_angles_deg.is_empty() {
+            if (self.sun_teeth + self.ring_teeth) % self.planet_count != 0 {
+                return Err(ConfigError::inconsistent(
+                    &["sun_teeth", "ring_teeth", "planet_count"],
+                    format!(
+                        "equally spaced planets do not assemble: (z_s + z_r) / N = {} / {} is not an integer",
+                        self.sun_teeth + self.ring_teeth,
+                        self.planet_count
+                    ),
+                ));
+            }
+        } else {
+            if self.planet_angles_deg.len() != self.planet_count {
+                return Err(ConfigError::inconsistent(
+                    &["planet_angles_deg", "planet_count"],
+                    format!(
+                        "{} angles given for {} planets",
+                        self.planet_angles_deg.len(),
+                        self.planet_count
+                    ),
+                ));
+            }
+            for (i, a) in self.planet_angles_deg.iter().enumerate() {
+                in_range(&format!("planet_angles_deg[{i}]"), *a, -360.0, 720.0, "deg")?;
+            }
+            // Planets must not overlap: adjacent centres at least one tip diameter apart.
+            let mut ang: Vec<f64> = self.planet_angles_rad();
+            ang.sort_by(|a, b| a.total_cmp(b));
+            let rc = self.normal_module_m / self.helix_angle_deg.to_radians().cos()
+                * (self.sun_teeth + self.planet_teeth) as f64
+                / 2.0;
+            let tip = self.normal_module_m / self.helix_angle_deg.to_radians().cos()
+                * self.planet_teeth as f64
+                + 2.0 * self.normal_module_m;
+            for i in 0..ang.len() {
+                let next = if i + 1 < ang.len() {
+                    ang[i + 1]
+                } else {
+                    ang[0] + 2.0 * std::f64::consts::PI
+                };
+                let chord = 2.0 * rc * ((next - ang[i]) / 2.0).sin();
+                if chord < tip {
+                    return Err(ConfigError::inconsistent(
+                        &["planet_angles_deg"],
+                        format!(
+                            "adjacent planets overlap: centre distance {chord:.4} m < tip diameter {tip:.4} m"
+                        ),
+                    ));
+                }
+            }
+        }
+        positive("normal_module_m", self.normal_module_m, "m")?;
+        in_range("helix_angle_deg", self.helix_angle_deg, 0.0, 45.0, "deg")?;
+        in_range(
+            "normal_pressure_angle_deg",
+            self.normal_pressure_angle_deg,
+            10.0,
+            30.0,
+            "deg",
+        )?;
+        positive("sun_mass_kg", self.sun_mass_kg, "kg")?;
+        positive("planet_mass_kg", self.planet_mass_kg, "kg")?;
+        positive("ring_mass_kg", self.ring_mass_kg, "kg")?;
+        positive("carrier_mass_kg", self.carrier_mass_kg, "kg")?;
+        positive("sun_inertia_kg_m2", self.sun_inertia_kg_m2, "kg m^2")?;
+        positive("planet_inertia_kg_m2", self.planet_inertia_kg_m2, "kg m^2")?;
+        positive("ring_inertia_kg_m2", self.ring_inertia_kg_m2, "kg m^2")?;
+        positive(
+            "carrier_inertia_kg_m2",
+            self.carrier_inertia_kg_m2,
+            "kg m^2",
+        )?;
+        positive(
+            "sun_planet_mesh_n_per_m",
+            self.sun_planet_mesh_n_per_m,
+            "N/m",
+        )?;
+        positive(
+            "ring_planet_mesh_n_per_m",
+            self.ring_planet_mesh_n_per_m,
+            "N/m",
+        )?;
+        positive("helix_face_width_m", self.helix_face_width_m, "m")?;
+        in_range("sun_profile_shift", self.sun_profile_shift, -1.0, 1.5, "")?;
+        in_range(
+            "planet_profile_shift",
+            self.planet_profile_shift,
+            -1.0,
+            1.5,
+            "",
+        )?;
+        in_range("ring_profile_shift", self.ring_profile_shift, -1.0, 1.5, "")?;
+        in_range(
+            "rack_addendum_coefficient",
+            self.rack_addendum_coefficient,
+            0.5,
+            1.5,
+            "",
+        )?;
+        in_range(
+            "rack_dedendum_coefficient",
+            self.rack_dedendum_coefficient,
+            0.8,
+            1.6,
+            "",
+        )?;
+        in_range("mesh_damping_ratio", self.mesh_damping_ratio, 0.0, 1.0, "")?;
+        positive("sun_support_n_per_m", self.sun_support_n_per_m, "N/m")?;
+        positive("planet_support_n_per_m", self.planet_support_n_per_m, "N/m")?;
+        positive("ring_support_n_per_m", self.ring_support_n_per_m, "N/m")?;
+        positive(
+            "carrier_support_n_per_m",
+            self.carrier_support_n_per_m,
+            "N/m",
+        )?;
+        positive(
+            "ring_torsional_support_n_per_m",
+            self.ring_torsional_support_n_per_m,
+            "N/m",
+        )?;
+        positive("sun_coupling_n_per_m", self.sun_coupling_n_per_m, "N/m")?;
+        positive(
+            "planet_coupling_n_per_m",
+            self.planet_coupling_n_per_m,
+            "N/m",
+        )?;
+        positive("ring_coupling_n_per_m", self.ring_coupling_n_per_m, "N/m")?;
+        in_range("support_damping_s", self.support_damping_s, 0.0, 0.1, "s")?;
+        in_range_usize("te_sun_planet_m", self.te_sun_planet_m.len(), 0, 50)?;
+        in_range_usize("te_ring_planet_m", self.te_ring_planet_m.len(), 0, 50)?;
+        for (i, a) in self.te_sun_planet_m.iter().enumerate() {
+            in_range(&format!("te_sun_planet_m[{i}]"), *a, -1e-3, 1e-3, "m")?;
+        }
+        for (i, a) in self.te_ring_planet_m.iter().enumerate() {
+            in_range(&format!("te_ring_planet_m[{i}]"), *a, -1e-3, 1e-3, "m")?;
+        }
+        for (name, v) in [
+            ("te_sun_planet_phase_rad", self.te_sun_planet_phase_rad),
+            ("te_ring_planet_phase_rad", self.te_ring_planet_phase_rad),
+            ("te_sun_ring_phase_rad", self.te_sun_ring_phase_rad),
+            ("te_stagger_rad", self.te_stagger_rad),
+        ] {
+            in_range(name, v, -100.0, 100.0, "rad")?;
+        }
+        if !self.planet_position_error_m.is_empty()
+            && self.planet_position_error_m.len() != self.planet_count
+        {
+            return Err(ConfigError::inconsistent(
+                &["planet_position_error_m", "planet_count"],
+                format!(
+                    "{} errors given for {} planets (give none or one per planet)",
+                    self.planet_position_error_m.len(),
+                    self.planet_count
+                ),
+            ));
+        }
+        for (i, e) in self.planet_position_error_m.iter().enumerate() {
+            in_range(
+                &format!("planet_position_error_m[{i}]"),
+                *e,
+                -1e-3,
+                1e-3,
+                "m",
+            )?;
+        }
+        non_negative("input_power_w", self.input_power_w, "W")?;
+        positive("carrier_speed_rpm", self.carrier_speed_rpm, "rpm")?;
+        Ok(())
+    }
+}
+
+/// Time-integration settings of [`crate::simulate`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GearSimConfig {
+    /// Simulated time in seconds.
+    pub duration_s: f64,
+    /// Start of the load-sharing window in seconds (samples before it are transients).
+    pub transient_s: f64,
+    /// Output sample rate in Hz (state and forces are decimated to it).
+    pub output_rate_hz: f64,
+    /// Fixed RK4 step in seconds; `None` = automatic (stability limit times `step_margin`).
+    pub step_s: Option<f64>,
+    /// Fraction of the RK4 stability limit used by the automatic step (0.9).
+    pub step_margin: f64,
+}
+
+impl Default for GearSimConfig {
+    fn default() -> Self {
+        GearSimConfig {
+            duration_s: 2.0,
+            transient_s: 0.5,
+            output_rate_hz: 1000.0,
+            step_s: None,
+            step_margin: 0.9,
+        }
+    }
+}
+
+impl Validate for GearSimConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        in_range("duration_s", self.duration_s, 0.0, 1e5, "s")?;
+        positive("duration_s", self.duration_s, "s")?;
+        non_negative("transient_s", self.transient_s, "s")?;
+        if self.transient_s >= self.duration_s {
+            return Err(ConfigError::inconsistent(
+                &["transient_s", "duration_s"],
+                format!(
+                    "the load-sharing window is empty: transient {} s >= duration {} s",
+                    self.transient_s, self.duration_s
+                ),
+            ));
+        }
+        in_range("output_rate_hz", self.output_rate_hz, 1e-3, 1e6, "Hz")?;
+        if let Some(h) = self.step_s {
+            positive("step_s", h, "s")?;
+        }
+        in_range("step_margin", self.step_margin, 0.05, 1.0, "")?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_validate() {
+        assert!(GearboxConfig::default().validate().is_ok());
+        assert!(GearSimConfig::default().validate().is_ok());
+    }
+
+    #[test]
+    fn bad_teeth_and_counts_are_named() {
+        let c = GearboxConfig {
+            ring_teeth: 105,
+            ..Default::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("ring_teeth") && e.contains("close"), "{e}");
+        let c = GearboxConfig {
+            planet_count: 4,
+            ..Default::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("assemble"), "{e}");
+        let c = GearboxConfig {
+            planet_count: 1,
+            ..Default::default()
+        };
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("planet_count")
+        );
+        let c = GearboxConfig {
+            sun_mass_kg: -1.0,
+            ..Default::default()
+        };
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("sun_mass_kg")
+        );
+        let c = GearboxConfig {
+            normal_module_m: 0.0,
+            ..Default::default()
+        };
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("normal_module_m")
+        );
+        let c = GearboxConfig {
+            planet_support_n_per_m: f64::NAN,
+            ..Default::default()
+        };
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("planet_support_n_per_m")
+        );
+    }
+}

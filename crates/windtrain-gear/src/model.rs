@@ -1,0 +1,705 @@
+//! Assembly of the lumped-parameter herringbone model (paper eqs. 1, 3-5, 8, 10-17, 20).
+//!
+//! Degrees of freedom (8N + 20): sun L, sun R (x, y, z, theta each), planet n L and R (xi radial,
+//! eta tangential, z, theta in the planet's own carrier-fixed frame), ring L and R (x, y, z, theta),
+//! carrier (x, y, z, theta). Translations in m, rotations in rad, all vibratory (relative to the
+//! nominal rigid-body rotation), in the carrier-fixed frame. Every elastic element is a spring
+//! along a sparse vector v: deflection d = v.q - offset, energy k d^2 / 2, so K = sum k v v^T and
+//! C = sum c v v^T (eqs. 10-17) are symmetric by construction. Mesh vectors are derived in
+//! `docs/model-gear.md`; the left half has helix hand +1 on the sun mesh, the right half -1, and
+//! the ring mesh of the same half has the opposite sign (the planet's two axial mesh forces cancel).
+//! Gyroscopic and centripetal terms are neglected (listed in the docs).
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use crate::GearError;
+use crate::config::{GearboxConfig, MeshStiffnessModel};
+use crate::geometry::Geometry;
+use crate::iso6336::{IsoPair, IsoStiffness, iso6336_b};
+
+/// Which mesh of a planet.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeshKind {
+    /// Sun-planet (external) mesh.
+    SunPlanet,
+    /// Ring-planet (internal) mesh.
+    RingPlanet,
+}
+
+/// Which helical half of a herringbone member.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Side {
+    /// Left half (helix hand +1 on the sun mesh).
+    Left,
+    /// Right half (helix hand -1 on the sun mesh).
+    Right,
+}
+
+impl Side {
+    /// Both sides, left first.
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+    fn index(self) -> usize {
+        match self {
+            Side::Left => 0,
+            Side::Right => 1,
+        }
+    }
+    fn label(self) -> &'static str {
+        match self {
+            Side::Left => "L",
+            Side::Right => "R",
+        }
+    }
+}
+
+impl MeshKind {
+    /// Both mesh kinds, sun-planet first.
+    pub const BOTH: [MeshKind; 2] = [MeshKind::SunPlanet, MeshKind::RingPlanet];
+    fn index(self) -> usize {
+        match self {
+            MeshKind::SunPlanet => 0,
+            MeshKind::RingPlanet => 1,
+        }
+    }
+    fn label(self) -> &'static str {
+        match self {
+            MeshKind::SunPlanet => "sp",
+            MeshKind::RingPlanet => "rp",
+        }
+    }
+}
+
+/// Index of the DOFs of each member in the state vector.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Layout {
+    /// Number of planets N.
+    pub planets: usize,
+}
+
+impl Layout {
+    /// First DOF (x) of a sun half; x, y, z, theta follow.
+    pub fn sun(&self, side: Side) -> usize {
+        4 * side.index()
+    }
+    /// First DOF (xi) of planet `n`'s half; xi, eta, z, theta follow.
+    pub fn planet(&self, n: usize, side: Side) -> usize {
+        8 + 8 * n + 4 * side.index()
+    }
+    /// First DOF (x) of a ring half.
+    pub fn ring(&self, side: Side) -> usize {
+        8 + 8 * self.planets + 4 * side.index()
+    }
+    /// First DOF (x) of the carrier; x, y, z, theta follow.
+    pub fn carrier(&self) -> usize {
+        8 + 8 * self.planets + 8
+    }
+    /// Total DOFs 8N + 20.
+    pub fn dofs(&self) -> usize {
+        8 * self.planets + 20
+    }
+    /// Index of a (mesh, side, planet) in the mesh lists: ((mesh * 2) + side) * N + planet.
+    pub fn mesh_index(&self, mesh: MeshKind, side: Side, planet: usize) -> usize {
+        (mesh.index() * 2 + side.index()) * self.planets + planet
+    }
+    /// Number of half meshes 4N.
+    pub fn meshes(&self) -> usize {
+        4 * self.planets
+    }
+    /// Name of each DOF, e.g. `sun_L_x`, `planet2_R_eta`, `carrier_theta`.
+    pub fn dof_names(&self) -> Vec<String> {
+        let mut v = Vec::with_capacity(self.dofs());
+        for s in Side::BOTH {
+            for c in ["x", "y", "z", "theta"] {
+                v.push(format!("sun_{}_{c}", s.label()));
+            }
+        }
+        for n in 0..self.planets {
+            for s in Side::BOTH {
+                for c in ["xi", "eta", "z", "theta"] {
+                    v.push(format!("planet{}_{}_{c}", n + 1, s.label()));
+                }
+            }
+        }
+        for s in Side::BOTH {
+            for c in ["x", "y", "z", "theta"] {
+                v.push(format!("ring_{}_{c}", s.label()));
+            }
+        }
+        for c in ["x", "y", "z", "theta"] {
+            v.push(format!("carrier_{c}"));
+        }
+        v
+    }
+    /// Name of each half mesh, e.g. `sp_L_planet1`, in mesh-index order.
+    pub fn mesh_names(&self) -> Vec<String> {
+        let mut v = vec![String::new(); self.meshes()];
+        for m in MeshKind::BOTH {
+            for s in Side::BOTH {
+                for n in 0..self.planets {
+                    v[self.mesh_index(m, s, n)] =
+                        format!("{}_{}_planet{}", m.label(), s.label(), n + 1);
+                }
+            }
+        }
+        v
+    }
+}
+
+/// A linear spring (and dashpot) along a sparse vector of up to 8 DOFs.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Spring {
+    pub idx: [usize; 8],
+    pub coef: [f64; 8],
+    pub len: usize,
+    pub k: f64,
+    pub c: f64,
+    /// Unstretched offset in m (planet pin position error).
+    pub offset: f64,
+}
+
+impl Spring {
+    fn new(entries: &[(usize, f64)], k: f64, c: f64) -> Self {
+        let mut s = Spring {
+            idx: [0; 8],
+            coef: [0.0; 8],
+            len: entries.len(),
+            k,
+            c,
+            offset: 0.0,
+        };
+        for (j, &(i, a)) in entries.iter().enumerate() {
+            s.idx[j] = i;
+            s.coef[j] = a;
+        }
+        s
+    }
+    #[inline]
+    pub fn project(&self, x: &[f64]) -> f64 {
+        let mut d = 0.0;
+        for j in 0..self.len {
+            d += self.coef[j] * x[self.idx[j]];
+        }
+        d
+    }
+    fn add_outer(&self, m: &mut DMatrix<f64>, k: f64) {
+        for a in 0..self.len {
+            for b in 0..self.len {
+                m[(self.idx[a], self.idx[b])] += k * self.coef[a] * self.coef[b];
+            }
+        }
+    }
+}
+
+/// A half mesh: a spring with a transmission-error excitation e(t) = sum_l A_l cos(l w t) +
+/// B_l sin(l w t).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Mesh {
+    pub spring: Spring,
+    /// (A_l, B_l) per harmonic l = 1, 2, ... in m.
+    pub te: Vec<(f64, f64)>,
+}
+
+/// The assembled gear model: geometry, masses, springs, meshes and the rigid-body mode.
+#[derive(Debug, Clone)]
+pub struct GearModel {
+    /// The configuration it was built from.
+    pub config: GearboxConfig,
+    /// Derived geometry.
+    pub geometry: Geometry,
+    /// DOF layout.
+    pub layout: Layout,
+    /// Planet position angles in rad.
+    pub planet_angles_rad: Vec<f64>,
+    /// Whole-mesh sun-planet stiffness used, N/m (each half gets half).
+    pub sun_planet_mesh_n_per_m: f64,
+    /// Whole-mesh ring-planet stiffness used, N/m.
+    pub ring_planet_mesh_n_per_m: f64,
+    /// ISO 6336-1 method B estimate for the sun-planet mesh (from the face width).
+    pub iso_sun_planet: IsoStiffness,
+    /// ISO 6336-1 method B estimate for the ring-planet mesh.
+    pub iso_ring_planet: IsoStiffness,
+    /// Mesh frequency in rad/s.
+    pub mesh_frequency_rad_s: f64,
+    /// Warnings about the data (e.g. mesh stiffness far from the face-width value).
+    pub warnings: Vec<String>,
+    pub(crate) mass: Vec<f64>,
+    pub(crate) diag_k: Vec<f64>,
+    pub(crate) diag_c: Vec<f64>,
+    pub(crate) springs: Vec<Spring>,
+    /// Planet bearing springs: [planet][side][radial, tangential, axial] -> index into `springs`.
+    pub(crate) bearing: Vec<usize>,
+    pub(crate) meshes: Vec<Mesh>,
+    pub(crate) rigid_mode: Vec<f64>,
+}
+
+impl GearModel {
+    /// Build the model from a configuration (validated here too).
+    pub fn new(config: &GearboxConfig) -> Result<GearModel, GearError> {
+        use windtrain_core::Validate;
+        config.validate()?;
+        let c = config;
+        let g = Geometry::new(c);
+        let n_pl = c.planet_count;
+        let lay = Layout { planets: n_pl };
+        let n = lay.dofs();
+        let psi = c.planet_angles_rad();
+        let eta_c = c.support_damping_s;
+
+        // ISO estimate and mesh stiffness choice.
+        let pair = |z2: usize, internal: bool, x2: f64| IsoPair {
+            z1: c.planet_teeth.min(c.sun_teeth),
+            z2,
+            internal,
+            normal_module_m: c.normal_module_m,
+            helix_angle_rad: c.helix_angle_deg.to_radians(),
+            normal_pressure_angle_rad: c.normal_pressure_angle_deg.to_radians(),
+            x1: if internal {
+                c.planet_profile_shift
+            } else {
+                c.sun_profile_shift
+            },
+            x2,
+            addendum_coefficient: c.rack_addendum_coefficient,
+            dedendum_coefficient: c.rack_dedendum_coefficient,
+        };
+        let iso_sp = iso6336_b(&IsoPair {
+            z1: c.sun_teeth,
+            ..pair(c.planet_teeth, false, c.planet_profile_shift)
+        });
+        let iso_rp = iso6336_b(&IsoPair {
+            z1: c.planet_teeth,
+            ..pair(c.ring_teeth, true, c.ring_profile_shift)
+        });
+        // Eq. (18): whole herringbone mesh K_m = 2 b c_gamma.
+        let k_iso_sp = 2.0 * iso_sp.mesh_n_per_m(c.helix_face_width_m);
+        let k_iso_rp = 2.0 * iso_rp.mesh_n_per_m(c.helix_face_width_m);
+        let (k_sp, k_rp) = match c.mesh_stiffness_model {
+            MeshStiffnessModel::Given => (c.sun_planet_mesh_n_per_m, c.ring_planet_mesh_n_per_m),
+            MeshStiffnessModel::Iso6336B => (k_iso_sp, k_iso_rp),
+        };
+        let mut warnings = Vec::new();
+        for (name, k, kiso) in [
+            ("sun_planet_mesh_n_per_m", k_sp, k_iso_sp),
+            ("ring_planet_mesh_n_per_m", k_rp, k_iso_rp),
+        ] {
+            let r = k / kiso;
+            if !(0.5..=2.0).contains(&r) {
+                let b_implied = k / (2.0 * kiso / c.helix_face_width_m);
+                warnings.push(format!(
+                    "{name} = {k:.3e} N/m is {r:.2} times the ISO 6336-1 method B value {kiso:.3e} N/m for helix_face_width_m = {} m; it implies a face width of {b_implied:.3} m per helix",
+                    c.helix_face_width_m
+                ));
+            }
+        }
+        if !c.equally_spaced() {
+            warnings.push(
+                "planet_angles_deg given: the assembly condition is not checked and the transmission-error phases use the given angles".into(),
+            );
+        }
+
+        let alpha = g.transverse_pressure_angle_rad;
+        let (cb, sb) = (g.base_helix_angle_rad.cos(), g.base_helix_angle_rad.sin());
+        let (rbs, rbp, rbr, rc) = (
+            g.sun_base_radius_m,
+            g.planet_base_radius_m,
+            g.ring_base_radius_m,
+            g.carrier_radius_m,
+        );
+
+        // Mass matrix (diagonal): each half carries half the member's mass and inertia.
+        let mut mass = vec![0.0; n];
+        let half = |m: &mut [f64], i0: usize, mm: f64, ii: f64| {
+            m[i0] = mm / 2.0;
+            m[i0 + 1] = mm / 2.0;
+            m[i0 + 2] = mm / 2.0;
+            m[i0 + 3] = ii / 2.0;
+        };
+        for s in Side::BOTH {
+            half(&mut mass, lay.sun(s), c.sun_mass_kg, c.sun_inertia_kg_m2);
+            half(&mut mass, lay.ring(s), c.ring_mass_kg, c.ring_inertia_kg_m2);
+            for p in 0..n_pl {
+                half(
+                    &mut mass,
+                    lay.planet(p, s),
+                    c.planet_mass_kg,
+                    c.planet_inertia_kg_m2,
+                );
+            }
+        }
+        let ic = lay.carrier();
+        mass[ic] = c.carrier_mass_kg;
+        mass[ic + 1] = c.carrier_mass_kg;
+        mass[ic + 2] = c.carrier_mass_kg;
+        mass[ic + 3] = c.carrier_inertia_kg_m2;
+
+        // Supports to ground (diagonal).
+        let mut diag_k = vec![0.0; n];
+        for s in Side::BOTH {
+            for j in 0..3 {
+                diag_k[lay.sun(s) + j] = c.sun_support_n_per_m;
+                diag_k[lay.ring(s) + j] = c.ring_support_n_per_m;
+            }
+            diag_k[lay.ring(s) + 3] = c.ring_torsional_support_n_per_m * rbr * rbr;
+        }
+        for j in 0..3 {
+            diag_k[ic + j] = c.carrier_support_n_per_m;
+        }
+        let diag_c: Vec<f64> = diag_k.iter().map(|k| eta_c * k).collect();
+
+        // L/R couplings (axial, and torsional at the base circle, eq. 8) and planet bearings.
+        let mut springs = Vec::new();
+        let mut couple = |i_l: usize, i_r: usize, rb: f64, k: f64| {
+            springs.push(Spring::new(
+                &[(i_l + 2, 1.0), (i_r + 2, -1.0)],
+                k,
+                eta_c * k,
+            ));
+            springs.push(Spring::new(&[(i_l + 3, rb), (i_r + 3, -rb)], k, eta_c * k));
+        };
+        couple(
+            lay.sun(Side::Left),
+            lay.sun(Side::Right),
+            rbs,
+            c.sun_coupling_n_per_m,
+        );
+        couple(
+            lay.ring(Side::Left),
+            lay.ring(Side::Right),
+            rbr,
+            c.ring_coupling_n_per_m,
+        );
+        for p in 0..n_pl {
+            couple(
+                lay.planet(p, Side::Left),
+                lay.planet(p, Side::Right),
+                rbp,
+                c.planet_coupling_n_per_m,
+            );
+        }
+        let kp = c.planet_support_n_per_m;
+        let mut bearing = Vec::with_capacity(6 * n_pl);
+        for (p, &ps) in psi.iter().enumerate() {
+            let err = c.planet_position_error_m.get(p).copied().unwrap_or(0.0);
+            for s in Side::BOTH {
+                let ip = lay.planet(p, s);
+                bearing.push(springs.len());
+                springs.push(Spring::new(
+                    &[(ip, 1.0), (ic, -ps.cos()), (ic + 1, -ps.sin())],
+                    kp,
+                    eta_c * kp,
+                ));
+                bearing.push(springs.len());
+                let mut t = Spring::new(
+                    &[
+                        (ip + 1, 1.0),
+                        (ic, ps.sin()),
+                        (ic + 1, -ps.cos()),
+                        (ic + 3, -rc),
+                    ],
+                    kp,
+                    eta_c * kp,
+                );
+                t.offset = err;
+                springs.push(t);
+                bearing.push(springs.len());
+                springs.push(Spring::new(
+                    &[(ip + 2, 1.0), (ic + 2, -1.0)],
+                    kp,
+                    eta_c * kp,
+                ));
+            }
+        }
+
+        // Meshes, in mesh-index order.
+        let omega_m = 2.0 * std::f64::consts::PI * c.mesh_frequency_hz();
+        let zeta = c.mesh_damping_ratio;
+        // Eq. (20) in its dimensionally consistent form: c = 2 zeta sqrt(k m_e) with the
+        // equivalent mass m_e = I1 I2 / (I1 rb2^2 + I2 rb1^2) (half members, half stiffness).
+        let damp = |k: f64, i1: f64, rb1: f64, i2: f64, rb2: f64| {
+            let me = i1 * i2 / (i1 * rb2 * rb2 + i2 * rb1 * rb1);
+            2.0 * zeta * (k * me).sqrt()
+        };
+        let c_sp = damp(
+            k_sp / 2.0,
+            c.sun_inertia_kg_m2 / 2.0,
+            rbs,
+            c.planet_inertia_kg_m2 / 2.0,
+            rbp,
+        );
+        let c_rp = damp(
+            k_rp / 2.0,
+            c.ring_inertia_kg_m2 / 2.0,
+            rbr,
+            c.planet_inertia_kg_m2 / 2.0,
+            rbp,
+        );
+        let mut meshes = vec![
+            Mesh {
+                spring: Spring::new(&[], 0.0, 0.0),
+                te: Vec::new()
+            };
+            lay.meshes()
+        ];
+        let (zs, zr) = (c.sun_teeth as f64, c.ring_teeth as f64);
+        for (p, &ps) in psi.iter().enumerate() {
+            for s in Side::BOTH {
+                let h = if s == Side::Left { 1.0 } else { -1.0 };
+                let stag = if s == Side::Left {
+                    0.0
+                } else {
+                    c.te_stagger_rad
+                };
+                let ip = lay.planet(p, s);
+                let is = lay.sun(s);
+                let ir = lay.ring(s);
+                let sp = Spring::new(
+                    &[
+                        (is, cb * (ps + alpha).sin()),
+                        (is + 1, -cb * (ps + alpha).cos()),
+                        (is + 2, -h * sb),
+                        (is + 3, -cb * rbs),
+                        (ip, -cb * alpha.sin()),
+                        (ip + 1, cb * alpha.cos()),
+                        (ip + 2, h * sb),
+                        (ip + 3, -cb * rbp),
+                    ],
+                    k_sp / 2.0,
+                    c_sp,
+                );
+                let te_sp = c
+                    .te_sun_planet_m
+                    .iter()
+                    .enumerate()
+                    .map(|(l, &a)| {
+                        let l = (l + 1) as f64;
+                        let ph = c.te_sun_planet_phase_rad - l * zs * ps + l * stag;
+                        (a * ph.cos(), -a * ph.sin())
+                    })
+                    .collect();
+                meshes[lay.mesh_index(MeshKind::SunPlanet, s, p)] = Mesh {
+                    spring: sp,
+                    te: te_sp,
+                };
+                let hr = -h;
+                let rp = Spring::new(
+                    &[
+                        (ir, cb * (ps - alpha).sin()),
+                        (ir + 1, -cb * (ps - alpha).cos()),
+                        (ir + 2, -hr * sb),
+                        (ir + 3, -cb * rbr),
+                        (ip, cb * alpha.sin()),
+                        (ip + 1, cb * alpha.cos()),
+                        (ip + 2, hr * sb),
+                        (ip + 3, cb * rbp),
+                    ],
+                    k_rp / 2.0,
+                    c_rp,
+                );
+                let te_rp = c
+                    .te_ring_planet_m
+                    .iter()
+                    .enumerate()
+                    .map(|(l, &a)| {
+                        let l = (l + 1) as f64;
+                        let ph = c.te_ring_planet_phase_rad
+                            + l * c.te_sun_ring_phase_rad
+                            + l * zr * ps
+                            + l * stag;
+                        (a * ph.cos(), -a * ph.sin())
+                    })
+                    .collect();
+                meshes[lay.mesh_index(MeshKind::RingPlanet, s, p)] = Mesh {
+                    spring: rp,
+                    te: te_rp,
+                };
+            }
+        }
+
+        // Rigid-body rotation (ring held): carrier 1 rad, sun i rad, planets roll.
+        let mut rigid = vec![0.0; n];
+        rigid[ic + 3] = 1.0;
+        for s in Side::BOTH {
+            rigid[lay.sun(s) + 3] = 2.0 * rc * alpha.cos() / rbs;
+            for p in 0..n_pl {
+                rigid[lay.planet(p, s) + 1] = rc;
+                rigid[lay.planet(p, s) + 3] = -rc * alpha.cos() / rbp;
+            }
+        }
+
+        Ok(GearModel {
+            config: c.clone(),
+            geometry: g,
+            layout: lay,
+            planet_angles_rad: psi,
+            sun_planet_mesh_n_per_m: k_sp,
+            ring_planet_mesh_n_per_m: k_rp,
+            iso_sun_planet: iso_sp,
+            iso_ring_planet: iso_rp,
+            mesh_frequency_rad_s: omega_m,
+            warnings,
+            mass,
+            diag_k,
+            diag_c,
+            springs,
+            bearing,
+            meshes,
+            rigid_mode: rigid,
+        })
+    }
+
+    /// Number of DOFs 8N + 20.
+    pub fn dofs(&self) -> usize {
+        self.layout.dofs()
+    }
+
+    /// Diagonal of the mass matrix (kg or kg m^2).
+    pub fn mass_diagonal(&self) -> &[f64] {
+        &self.mass
+    }
+
+    /// The rigid-body rotation mode (carrier 1 rad), which the paper's boundary condition leaves
+    /// free and the solvers remove.
+    pub fn rigid_body_mode(&self) -> &[f64] {
+        &self.rigid_mode
+    }
+
+    /// Dense mass matrix M.
+    pub fn mass_matrix(&self) -> DMatrix<f64> {
+        DMatrix::from_diagonal(&nalgebra::DVector::from_vec(self.mass.clone()))
+    }
+
+    /// Dense mean stiffness matrix K (N/m, N/rad, N m/rad).
+    pub fn stiffness_matrix(&self) -> DMatrix<f64> {
+        let n = self.dofs();
+        let mut k = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(self.diag_k.clone()));
+        debug_assert_eq!(k.nrows(), n);
+        for s in &self.springs {
+            s.add_outer(&mut k, s.k);
+        }
+        for m in &self.meshes {
+            m.spring.add_outer(&mut k, m.spring.k);
+        }
+        k
+    }
+
+    /// Dense damping matrix C.
+    pub fn damping_matrix(&self) -> DMatrix<f64> {
+        let mut c = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(self.diag_c.clone()));
+        for s in &self.springs {
+            s.add_outer(&mut c, s.c);
+        }
+        for m in &self.meshes {
+            m.spring.add_outer(&mut c, m.spring.c);
+        }
+        c
+    }
+
+    /// Mesh vector of one half mesh as a dense vector (deflection = v . q - e).
+    pub fn mesh_vector(&self, mesh: MeshKind, side: Side, planet: usize) -> Vec<f64> {
+        let s = &self.meshes[self.layout.mesh_index(mesh, side, planet)].spring;
+        let mut v = vec![0.0; self.dofs()];
+        for j in 0..s.len {
+            v[s.idx[j]] += s.coef[j];
+        }
+        v
+    }
+
+    /// Stiffness and damping of one half mesh (N/m, N s/m).
+    pub fn mesh_stiffness_damping(&self, mesh: MeshKind, side: Side, planet: usize) -> (f64, f64) {
+        let s = &self.meshes[self.layout.mesh_index(mesh, side, planet)].spring;
+        (s.k, s.c)
+    }
+
+    /// External load vector for carrier torque `t` (N m): +t on the carrier and the balancing
+    /// -t / i on the sun, split equally between its halves (boundary condition (a)).
+    pub(crate) fn load_vector(&self, t: f64, out: &mut [f64]) {
+        out.iter_mut().for_each(|x| *x = 0.0);
+        out[self.layout.carrier() + 3] = t;
+        let ts = -t / self.geometry.ratio / 2.0;
+        out[self.layout.sun(Side::Left) + 3] = ts;
+        out[self.layout.sun(Side::Right) + 3] = ts;
+    }
+
+    /// Transmission error of mesh `j` and its time derivative at time `t`, from precomputed
+    /// cos(l w t), sin(l w t).
+    #[inline]
+    pub(crate) fn te(&self, j: usize, cs: &[(f64, f64)]) -> (f64, f64) {
+        let w = self.mesh_frequency_rad_s;
+        let mut e = 0.0;
+        let mut de = 0.0;
+        for (l, (&(a, b), &(co, si))) in self.meshes[j].te.iter().zip(cs.iter()).enumerate() {
+            let lw = (l + 1) as f64 * w;
+            e += a * co + b * si;
+            de += lw * (-a * si + b * co);
+        }
+        (e, de)
+    }
+
+    /// Highest harmonic order in any transmission error.
+    pub(crate) fn harmonics(&self) -> usize {
+        self.meshes.iter().map(|m| m.te.len()).max().unwrap_or(0)
+    }
+}
+
+/// cos(l w t), sin(l w t) for l = 1..=n by the angle-addition recurrence.
+#[inline]
+pub(crate) fn harmonic_table(w: f64, t: f64, out: &mut [(f64, f64)]) {
+    if out.is_empty() {
+        return;
+    }
+    let (s1, c1) = (w * t).sin_cos();
+    let (mut c, mut s) = (c1, s1);
+    for o in out.iter_mut() {
+        *o = (c, s);
+        let cn = c * c1 - s * s1;
+        s = s * c1 + c * s1;
+        c = cn;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stiffness_is_symmetric_and_rigid_mode_is_free() {
+        let m = GearModel::new(&GearboxConfig::default()).unwrap();
+        let k = m.stiffness_matrix();
+        assert_eq!(k.nrows(), 44);
+        // Symmetric up to the rounding of k a b versus k b a.
+        let asym = (&k - k.transpose()).abs().max();
+        assert!(asym <= 1e-15 * k.abs().max(), "{asym}");
+        // K r = 0 for the kinematic rigid-body rotation: relative to |K| |r| this is round-off.
+        let r = nalgebra::DVector::from_vec(m.rigid_mode.clone());
+        let kr = &k * &r;
+        assert!(
+            kr.abs().max() < 1e-12 * k.abs().max() * r.abs().max(),
+            "{}",
+            kr.abs().max()
+        );
+        // And it is the only zero-energy motion: the load vector does no work on it.
+        let mut f = vec![0.0; 44];
+        m.load_vector(1e6, &mut f);
+        let w: f64 = f.iter().zip(&m.rigid_mode).map(|(a, b)| a * b).sum();
+        assert!(w.abs() < 1e-9 * 1e6);
+    }
+
+    #[test]
+    fn paper_stiffness_triggers_face_width_warning() {
+        let m = GearModel::new(&GearboxConfig::default()).unwrap();
+        assert_eq!(m.warnings.len(), 2, "{:?}", m.warnings);
+        // reference/gear.md: 2.53e10 N/m implies about 1.39 m of total face width, 0.7 m a helix.
+        assert!(m.warnings[0].contains("face width"));
+        let iso = GearModel::new(&GearboxConfig {
+            mesh_stiffness_model: MeshStiffnessModel::Iso6336B,
+            ..Default::default()
+        })
+        .unwrap();
+        assert!(iso.warnings.is_empty(), "{:?}", iso.warnings);
+        let implied = 2.53e10 / (2.0 * iso.iso_sun_planet.c_gamma_alpha * 1e9);
+        assert!((0.6..0.8).contains(&implied), "{implied}");
+    }
+}
