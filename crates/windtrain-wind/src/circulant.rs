@@ -1,0 +1,135 @@
+//! Circulant embedding for coherences that depend only on the separation vector (IEC, Davenport).
+//!
+//! On a regular ny x nz grid such a coherence matrix is block-Toeplitz with Toeplitz blocks. It is
+//! the restriction of a block-circulant matrix on a My x Mz torus (My >= 2(ny-1), Mz >= 2(nz-1))
+//! whose eigenvalues are the 2-D DFT of the embedded base lambda. If every lambda >= 0, then
+//! y = F (sqrt(lambda / M) * xi) with E[xi xi^H] = I has E[y y^H] = the circulant matrix exactly, so its
+//! restriction to the grid has exactly the target coherence (Dietrich & Newsam 1997; Wood & Chan 1994).
+//! Cost per frequency: O(M log M). Small negative eigenvalues (>= -1e-8, round-off) are clipped;
+//! larger ones trigger padding (at set-up) or the dense fallback (per frequency).
+
+use std::sync::Arc;
+
+use num_complex::Complex64;
+use rustfft::{Fft, FftPlanner};
+
+/// Eigenvalues below this (the mean eigenvalue is the zero-lag coherence, 1) are treated as a
+/// failed embedding; between it and 0 they are round-off and clipped.
+pub const NEGATIVE_TOLERANCE: f64 = -1e-8;
+
+/// A planned embedding torus.
+#[derive(Clone)]
+pub struct Embedding {
+    /// Torus size along y.
+    pub my: usize,
+    /// Torus size along z.
+    pub mz: usize,
+    fy: Arc<dyn Fft<f64>>,
+    fz: Arc<dyn Fft<f64>>,
+}
+
+impl std::fmt::Debug for Embedding {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Embedding({} x {})", self.my, self.mz)
+    }
+}
+
+impl Embedding {
+    /// Plan a torus of `my` x `mz` points.
+    pub fn new(my: usize, mz: usize) -> Self {
+        let mut p = FftPlanner::new();
+        Embedding {
+            my,
+            mz,
+            fy: p.plan_fft_forward(my),
+            fz: p.plan_fft_forward(mz),
+        }
+    }
+
+    /// Number of torus points.
+    pub fn len(&self) -> usize {
+        self.my * self.mz
+    }
+
+    /// Whether the torus is empty (never for a valid grid).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// In-place forward 2-D DFT of a row-major my x mz array (z fastest).
+    pub fn fft2(&self, data: &mut [Complex64]) {
+        let (my, mz) = (self.my, self.mz);
+        let mut scratch = vec![Complex64::new(0.0, 0.0); self.fz.get_inplace_scratch_len()];
+        for row in data.chunks_exact_mut(mz) {
+            self.fz.process_with_scratch(row, &mut scratch);
+        }
+        let mut col = vec![Complex64::new(0.0, 0.0); my];
+        let mut scratch = vec![Complex64::new(0.0, 0.0); self.fy.get_inplace_scratch_len()];
+        for j in 0..mz {
+            for i in 0..my {
+                col[i] = data[i * mz + j];
+            }
+            self.fy.process_with_scratch(&mut col, &mut scratch);
+            for i in 0..my {
+                data[i * mz + j] = col[i];
+            }
+        }
+    }
+
+    /// Eigenvalues of the embedded circulant for lag function `gamma(dy_index, dz_index)` (lags in
+    /// grid steps, already folded to the shorter way round the torus).
+    pub fn eigenvalues(&self, gamma: impl Fn(usize, usize) -> f64) -> Vec<f64> {
+        let (my, mz) = (self.my, self.mz);
+        let mut base = vec![Complex64::new(0.0, 0.0); my * mz];
+        for a in 0..my {
+            let la = a.min(my - a);
+            for b in 0..mz {
+                let lb = b.min(mz - b);
+                base[a * mz + b] = Complex64::new(gamma(la, lb), 0.0);
+            }
+        }
+        self.fft2(&mut base);
+        base.iter().map(|c| c.re).collect()
+    }
+}
+
+/// Smallest eigenvalue (for the embedding check).
+pub fn min_eigenvalue(lambda: &[f64]) -> f64 {
+    lambda.iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn embedding_reproduces_a_toeplitz_covariance() {
+        // Exponential coherence exp(-0.3 |lag|) on a 5 x 4 grid: the sampled field's covariance
+        // sum_m (lambda_m / M) F_pm conj(F_qm) must equal gamma(p - q) exactly (to round-off).
+        let (ny, nz) = (5, 4);
+        let e = Embedding::new(4 * (ny - 1), 4 * (nz - 1));
+        let g = |a: usize, b: usize| (-0.3 * ((a * a + 2 * b * b) as f64).sqrt()).exp();
+        let lam = e.eigenvalues(g);
+        assert!(min_eigenvalue(&lam) > NEGATIVE_TOLERANCE);
+        let m = e.len();
+        // Column of the factor for mode m: apply F to a unit vector scaled by sqrt(lambda/M).
+        let mut cols = Vec::new();
+        for k in 0..m {
+            let mut v = vec![Complex64::new(0.0, 0.0); m];
+            v[k] = Complex64::new((lam[k].max(0.0) / m as f64).sqrt(), 0.0);
+            e.fft2(&mut v);
+            cols.push(v);
+        }
+        for p in [(0, 0), (2, 1), (4, 3)] {
+            for q in [(0, 0), (1, 3), (4, 0)] {
+                let (ip, iq) = (p.0 * e.mz + p.1, q.0 * e.mz + q.1);
+                let c: Complex64 = cols.iter().map(|v| v[ip] * v[iq].conj()).sum();
+                let want = g(p.0.abs_diff(q.0), p.1.abs_diff(q.1));
+                assert!(
+                    (c.re - want).abs() < 1e-12 && c.im.abs() < 1e-12,
+                    "{p:?} {q:?}"
+                );
+            }
+        }
+    }
+}

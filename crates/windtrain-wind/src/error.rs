@@ -1,0 +1,56 @@
+//! The wind stage's error type: everything that can stop a generation or a file read/write.
+
+use windtrain_core::{Cancelled, ConfigError};
+
+/// Why a wind computation or file operation failed.
+#[derive(Debug, thiserror::Error)]
+pub enum WindError {
+    /// The configuration was refused (the message names the field).
+    #[error("invalid wind configuration: {0}")]
+    Config(#[from] ConfigError),
+    /// The computation was cancelled.
+    #[error("cancelled")]
+    Cancelled(#[from] Cancelled),
+    /// The field would need more memory than allowed.
+    #[error(
+        "the wind field needs about {estimate_mib:.0} MiB but only {limit_mib:.0} MiB are allowed; \
+         reduce grid_ny/grid_nz or duration_s, increase dt_s, or raise memory_limit_mib"
+    )]
+    TooLarge {
+        /// Peak memory estimate, MiB.
+        estimate_mib: f64,
+        /// Limit, MiB.
+        limit_mib: f64,
+    },
+    /// A numerical step failed (a factorisation that could not be repaired, an FFT length error).
+    #[error("wind synthesis failed: {0}")]
+    Numerical(String),
+    /// A file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// A file is truncated, corrupt or of an unsupported kind.
+    #[error("{path}: not a valid {kind} file: {message}")]
+    Format {
+        /// The file.
+        path: String,
+        /// Expected format, e.g. `TurbSim .bts`.
+        kind: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl WindError {
+    /// An I/O error on `path`.
+    pub fn io(path: &std::path::Path, e: impl std::fmt::Display) -> Self {
+        WindError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        }
+    }
+}

@@ -1,0 +1,285 @@
+//! The generated wind field: turbulent fluctuations on the rotor-plane grid plus the analytic mean
+//! flow, queried anywhere by interpolation (the contract with the aerodynamics stage).
+//!
+//! Storage: fluctuations u', v', w' only (the mean is not stored), f32, shape (3, nt, ny, nz) with
+//! z fastest, index ((c nt + t) ny + iy) nz + iz. A query at (y, z, t) interpolates the fluctuations
+//! bilinearly in (y, z) and linearly in t, periodically in time with period nt dt (the synthesis is
+//! periodic), clamped to the grid edge in space; then adds the mean flow (shear and tower shadow
+//! evaluated at the query point itself, eqs. 30-31, 34-36).
+
+use serde::Serialize;
+
+use crate::config::WindConfig;
+use crate::inflow::Inflow;
+use crate::mean_flow::MeanFlow;
+
+/// What the synthesis did: path, timings, memory and target statistics (for `--format json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct SynthesisReport {
+    /// Factorisation path: `none` (turbulence off), `diagonal`, `kronecker`, `circulant` or `dense`.
+    pub path: String,
+    /// Frequencies synthesised (DC and Nyquist are zero).
+    pub n_frequencies: usize,
+    /// Circulant embedding size [My, Mz] (0 if not used).
+    pub circulant_embedding: [usize; 2],
+    /// Frequencies where the circulant embedding stayed indefinite and the dense path was used.
+    pub dense_fallback_frequencies: usize,
+    /// uw mixing weights clamped to |c| <= 1 (0 means the uw cross-spectrum is exact).
+    pub clamped_uw_weights: usize,
+    /// Wall time of the spectral stage (factorisation and phases), s.
+    pub spectral_s: f64,
+    /// Wall time of the inverse FFTs and transposition, s.
+    pub fft_s: f64,
+    /// Peak memory estimate, MiB.
+    pub memory_estimate_mib: f64,
+    /// Friction velocity u_*, m/s.
+    pub friction_velocity_m_s: f64,
+    /// Full-band target standard deviations of u, v, w, m/s.
+    pub target_sigma_m_s: [f64; 3],
+    /// Target standard deviations at the hub within the simulated band (discrete sum), m/s.
+    pub band_sigma_hub_m_s: [f64; 3],
+    /// Target <u'w'> at the hub within the simulated band, m^2/s^2.
+    pub band_uw_hub_m2_s2: f64,
+    /// Target longitudinal turbulence intensity sigma_u / V_H (full band).
+    pub turbulence_intensity: f64,
+}
+
+/// Achieved statistics of the total velocity at the hub over the whole series.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HubStatistics {
+    /// Mean of u, v, w, m/s.
+    pub mean_m_s: [f64; 3],
+    /// Standard deviation of u, v, w, m/s.
+    pub std_m_s: [f64; 3],
+    /// <u'w'>, m^2/s^2.
+    pub uw_m2_s2: f64,
+    /// std(u) / mean(u).
+    pub turbulence_intensity: f64,
+}
+
+/// Regular grid description shared by generated and read fields.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Lateral positions, m (ascending, centred on the rotor axis).
+    pub y_m: Vec<f64>,
+    /// Heights, m (ascending).
+    pub z_m: Vec<f64>,
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Number of time steps.
+    pub nt: usize,
+}
+
+impl Grid {
+    /// Lateral points.
+    pub fn ny(&self) -> usize {
+        self.y_m.len()
+    }
+    /// Vertical points.
+    pub fn nz(&self) -> usize {
+        self.z_m.len()
+    }
+
+    /// Interpolate component `c` of `data` (shape (3, nt, ny, nz)) at (y, z, t); periodic in t.
+    pub fn interpolate(&self, data: &[f32], y_m: f64, z_m: f64, t_s: f64) -> [f64; 3] {
+        let (ny, nz, nt) = (self.ny(), self.nz(), self.nt);
+        if nt == 0 || data.len() < 3 * nt * ny * nz || ny < 2 || nz < 2 {
+            return [0.0; 3];
+        }
+        let axis = |v: &[f64], x: f64| -> (usize, f64) {
+            let n = v.len();
+            let d = (v[n - 1] - v[0]) / (n - 1) as f64;
+            let s = ((x - v[0]) / d).clamp(0.0, (n - 1) as f64);
+            let s = if s.is_finite() { s } else { 0.0 };
+            let i = (s.floor() as usize).min(n - 2);
+            (i, s - i as f64)
+        };
+        let (iy, wy) = axis(&self.y_m, y_m);
+        let (iz, wz) = axis(&self.z_m, z_m);
+        let s = t_s / self.dt_s;
+        let s = if s.is_finite() {
+            s.rem_euclid(nt as f64)
+        } else {
+            0.0
+        };
+        let k0 = (s.floor() as usize).min(nt - 1);
+        let wt = s - k0 as f64;
+        let k1 = (k0 + 1) % nt;
+        let mut out = [0.0; 3];
+        for (c, o) in out.iter_mut().enumerate() {
+            let at = |k: usize, y: usize, z: usize| data[((c * nt + k) * ny + y) * nz + z] as f64;
+            let plane = |k: usize| {
+                let a = at(k, iy, iz) * (1.0 - wz) + at(k, iy, iz + 1) * wz;
+                let b = at(k, iy + 1, iz) * (1.0 - wz) + at(k, iy + 1, iz + 1) * wz;
+                a * (1.0 - wy) + b * wy
+            };
+            *o = plane(k0) * (1.0 - wt) + plane(k1) * wt;
+        }
+        out
+    }
+}
+
+/// A generated wind field: turbulent fluctuations on a grid plus the analytic mean flow.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindField {
+    config: WindConfig,
+    mean: MeanFlow,
+    grid: Grid,
+    data: Vec<f32>,
+    report: SynthesisReport,
+}
+
+impl WindField {
+    /// Assemble a field (used by the generator; `data` empty means no turbulence).
+    pub(crate) fn from_parts(
+        config: WindConfig,
+        grid: Grid,
+        data: Vec<f32>,
+        report: SynthesisReport,
+    ) -> Self {
+        WindField {
+            mean: MeanFlow::new(&config),
+            config,
+            grid,
+            data,
+            report,
+        }
+    }
+
+    /// The configuration this field was generated from.
+    pub fn config(&self) -> &WindConfig {
+        &self.config
+    }
+
+    /// The mean flow alone (cheap to query; no turbulence).
+    pub fn mean_flow(&self) -> &MeanFlow {
+        &self.mean
+    }
+
+    /// What the synthesis did.
+    pub fn report(&self) -> &SynthesisReport {
+        &self.report
+    }
+
+    /// The grid (coordinates, time step, number of steps; nt = 0 when turbulence is off).
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// Shape of [`WindField::fluctuations`]: (3, nt, ny, nz).
+    pub fn shape(&self) -> [usize; 4] {
+        [3, self.grid.nt, self.grid.ny(), self.grid.nz()]
+    }
+
+    /// Turbulent fluctuations u', v', w' in m/s, f32, shape (3, nt, ny, nz), z fastest (empty when
+    /// turbulence is off).
+    pub fn fluctuations(&self) -> &[f32] {
+        &self.data
+    }
+
+    /// Lateral grid coordinates, m.
+    pub fn y_m(&self) -> &[f64] {
+        &self.grid.y_m
+    }
+
+    /// Grid heights, m.
+    pub fn z_m(&self) -> &[f64] {
+        &self.grid.z_m
+    }
+
+    /// Time step of the series, s.
+    pub fn dt_s(&self) -> f64 {
+        self.grid.dt_s
+    }
+
+    /// Whether the field carries turbulence.
+    pub fn has_turbulence(&self) -> bool {
+        !self.data.is_empty()
+    }
+
+    /// Total velocities at the grid nodes, f32, shape (3, nt, ny, nz): fluctuations plus the
+    /// sheared mean (`with_shadow`: plus the tower shadow at the node). With no turbulence, one
+    /// time step (nt = 1) of mean flow.
+    pub fn node_totals(&self, with_shadow: bool) -> (Vec<f32>, usize) {
+        let (ny, nz) = (self.grid.ny(), self.grid.nz());
+        let nt = self.grid.nt.max(1);
+        let n = ny * nz;
+        let mut out = if self.data.is_empty() {
+            vec![0.0_f32; 3 * n]
+        } else {
+            self.data.clone()
+        };
+        let mut mean = vec![0.0_f32; n];
+        for iy in 0..ny {
+            for iz in 0..nz {
+                let (y, z) = (self.grid.y_m[iy], self.grid.z_m[iz]);
+                let m = if with_shadow {
+                    self.mean.mean_u_m_s(y, z)
+                } else {
+                    self.mean.shear_speed_m_s(z)
+                };
+                mean[iy * nz + iz] = m as f32;
+            }
+        }
+        for t in 0..nt {
+            for (o, m) in out[t * n..(t + 1) * n].iter_mut().zip(&mean) {
+                *o += *m;
+            }
+        }
+        (out, nt)
+    }
+
+    /// Turbulent part of the velocity at a point, m/s (zero when turbulence is off).
+    pub fn fluctuation(&self, y_m: f64, z_m: f64, t_s: f64) -> [f64; 3] {
+        if self.data.is_empty() {
+            return [0.0; 3];
+        }
+        self.grid.interpolate(&self.data, y_m, z_m, t_s)
+    }
+
+    /// Achieved statistics of the total velocity at the hub, sampled at the grid's time steps.
+    pub fn hub_statistics(&self) -> HubStatistics {
+        let nt = self.grid.nt.max(1);
+        let h = self.config.hub_height_m;
+        let samples: Vec<[f64; 3]> = (0..nt)
+            .map(|k| self.velocity(0.0, h, k as f64 * self.grid.dt_s))
+            .collect();
+        let n = samples.len() as f64;
+        let mut mean = [0.0; 3];
+        for s in &samples {
+            for c in 0..3 {
+                mean[c] += s[c] / n;
+            }
+        }
+        let mut var = [0.0; 3];
+        let mut uw = 0.0;
+        for s in &samples {
+            for c in 0..3 {
+                var[c] += (s[c] - mean[c]).powi(2) / n;
+            }
+            uw += (s[0] - mean[0]) * (s[2] - mean[2]) / n;
+        }
+        let std = var.map(f64::sqrt);
+        HubStatistics {
+            mean_m_s: mean,
+            std_m_s: std,
+            uw_m2_s2: uw,
+            turbulence_intensity: if mean[0] != 0.0 {
+                std[0] / mean[0]
+            } else {
+                0.0
+            },
+        }
+    }
+}
+
+impl Inflow for WindField {
+    fn velocity(&self, y_m: f64, z_m: f64, t_s: f64) -> [f64; 3] {
+        let [u, v, w] = self.fluctuation(y_m, z_m, t_s);
+        [u + self.mean.mean_u_m_s(y_m, z_m), v, w]
+    }
+
+    fn hub_mean_speed_m_s(&self) -> f64 {
+        self.mean.hub_speed_m_s
+    }
+}

@@ -1,0 +1,158 @@
+//! Small dense linear algebra for the synthesis: Cholesky factor of a coherence matrix, lower
+//! triangular solves, and real-lower-triangular times complex products (plain row-major `Vec<f64>`).
+//!
+//! The Cholesky factor is the exact D L factorisation's L (Gamma = L L^T, section 2.3's "Cholesky
+//! decomposition"); entries below the coherence floor are zeroed by the caller so high
+//! frequencies never run through subnormal arithmetic.
+
+use num_complex::Complex64;
+
+/// Lower Cholesky factor of the symmetric n x n row-major matrix `a` (only the lower triangle is
+/// read). Returns `None` if a pivot is not positive (the matrix is not positive definite).
+pub fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
+    let mut l = vec![0.0; n * n];
+    for j in 0..n {
+        for i in j..n {
+            let (ri, rj) = (&l[i * n..i * n + j], &l[j * n..j * n + j]);
+            let mut s = a[i * n + j];
+            for (x, y) in ri.iter().zip(rj) {
+                s -= x * y;
+            }
+            if i == j {
+                if s.is_nan() || s <= 0.0 || !s.is_finite() {
+                    return None;
+                }
+                l[j * n + j] = s.sqrt();
+            } else {
+                let v = s / l[j * n + j];
+                // Flush tiny values: they carry no information and would be subnormal.
+                l[i * n + j] = if v.abs() < 1e-150 { 0.0 } else { v };
+            }
+        }
+    }
+    Some(l)
+}
+
+/// Cholesky with diagonal jitter as a repair: tries `a`, then `a + eps I` for eps = 1e-12 .. 1e-6.
+/// Returns the factor and the jitter used (0 if none).
+pub fn cholesky_repaired(a: &[f64], n: usize) -> Option<(Vec<f64>, f64)> {
+    if let Some(l) = cholesky(a, n) {
+        return Some((l, 0.0));
+    }
+    let mut b = a.to_vec();
+    for e in [1e-12, 1e-10, 1e-8, 1e-6] {
+        for i in 0..n {
+            b[i * n + i] = a[i * n + i] + e;
+        }
+        if let Some(l) = cholesky(&b, n) {
+            return Some((l, e));
+        }
+    }
+    None
+}
+
+/// out = L x for lower-triangular row-major `l` (n x n) and complex `x`.
+pub fn lower_mul(l: &[f64], n: usize, x: &[Complex64], out: &mut [Complex64]) {
+    for i in 0..n {
+        let row = &l[i * n..i * n + i + 1];
+        let mut s = Complex64::new(0.0, 0.0);
+        for (a, b) in row.iter().zip(&x[..=i]) {
+            s += b * *a;
+        }
+        out[i] = s;
+    }
+}
+
+/// Solve M c = r in place (`r` becomes c) for lower-triangular row-major `m` (n x n).
+pub fn lower_solve(m: &[f64], n: usize, r: &mut [f64]) {
+    for i in 0..n {
+        let mut s = r[i];
+        for k in 0..i {
+            s -= m[i * n + k] * r[k];
+        }
+        let d = m[i * n + i];
+        r[i] = if d != 0.0 { s / d } else { 0.0 };
+    }
+}
+
+/// Y = A X B^T for lower-triangular `a` (p x p), `b` (q x q) and complex `x` (p x q, row-major).
+pub fn kron_apply(a: &[f64], p: usize, b: &[f64], q: usize, x: &[Complex64], y: &mut [Complex64]) {
+    // T = X B^T: T[i][j] = sum_{k <= j} X[i][k] B[j][k]
+    let mut t = vec![Complex64::new(0.0, 0.0); p * q];
+    for i in 0..p {
+        let xi = &x[i * q..(i + 1) * q];
+        for j in 0..q {
+            let bj = &b[j * q..j * q + j + 1];
+            let mut s = Complex64::new(0.0, 0.0);
+            for (xv, bv) in xi.iter().zip(bj) {
+                s += xv * *bv;
+            }
+            t[i * q + j] = s;
+        }
+    }
+    // Y = A T: Y[i] = sum_{k <= i} A[i][k] T[k]
+    for i in 0..p {
+        let yi = &mut y[i * q..(i + 1) * q];
+        yi.iter_mut().for_each(|v| *v = Complex64::new(0.0, 0.0));
+        for k in 0..=i {
+            let aik = a[i * p + k];
+            if aik == 0.0 {
+                continue;
+            }
+            for (yv, tv) in yi.iter_mut().zip(&t[k * q..(k + 1) * q]) {
+                *yv += tv * aik;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cholesky_reproduces_matrix_and_kronecker_identity() {
+        // KMS matrix rho^|i-j|: its factor has the closed form L_i0 = rho^i,
+        // L_ij = rho^(i-j) sqrt(1 - rho^2) (reference/wind.md section 3).
+        let n: usize = 6;
+        let rho: f64 = 0.7;
+        let a: Vec<f64> = (0..n * n)
+            .map(|k| rho.powi((k / n).abs_diff(k % n) as i32))
+            .collect();
+        let l = cholesky(&a, n).unwrap();
+        for i in 0..n {
+            for j in 0..=i {
+                let e = if j == 0 {
+                    rho.powi(i as i32)
+                } else {
+                    rho.powi((i - j) as i32) * (1.0 - rho * rho).sqrt()
+                };
+                assert!((l[i * n + j] - e).abs() < 1e-14);
+            }
+        }
+        // (A (x) B) vec(X) == vec(A X B^T) for row-major vec.
+        let (p, q) = (3, 2);
+        let la = cholesky(&[2.0, 0.5, 0.1, 0.5, 1.0, 0.2, 0.1, 0.2, 1.5], p).unwrap();
+        let lb = cholesky(&[1.0, 0.3, 0.3, 1.0], q).unwrap();
+        let x: Vec<Complex64> = (0..p * q)
+            .map(|k| Complex64::new(k as f64, 1.0 - k as f64))
+            .collect();
+        let mut y = vec![Complex64::new(0.0, 0.0); p * q];
+        kron_apply(&la, p, &lb, q, &x, &mut y);
+        let mut kron = vec![0.0; p * q * p * q];
+        for i in 0..p {
+            for j in 0..q {
+                for k in 0..p {
+                    for m in 0..q {
+                        kron[(i * q + j) * p * q + k * q + m] = la[i * p + k] * lb[j * q + m];
+                    }
+                }
+            }
+        }
+        let mut y2 = vec![Complex64::new(0.0, 0.0); p * q];
+        lower_mul(&kron, p * q, &x, &mut y2);
+        for (a, b) in y.iter().zip(&y2) {
+            assert!((a - b).norm() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,566 @@
+//! Veers/Shinozuka synthesis of u, v, w on the rotor-plane grid (paper eqs. 23-29).
+//!
+//! Per frequency f_k = k / T (k = 1 .. nt/2, DC and Nyquist zero) the one-sided cross-spectral
+//! matrix of each component is S_c = D_c Gamma_c D_c with D_c = diag(sqrt(S_c(f, z_i))) per point,
+//! and the exact factor is D_c L_c with Gamma_c = L_c L_c^H. Fourier coefficients are
+//! X_c = sqrt(df / 2) D_c L_c xi_c with unit-modulus random phases xi (E[xi xi^H] = I); one inverse
+//! real FFT per point gives the series (variance per line S df).
+//!
+//! The uw cross-spectrum (paper eq. 26, 4th line) couples u and w in the phase space:
+//! u = D_u L_u xi_a, w = D_w L_w (C xi_a + sqrt(1 - C^2) xi_b) with C diagonal. This keeps Gamma_u and
+//! Gamma_w exact; the one-point cross-spectrum is exact when (L_u o L_w) c = r (o: elementwise
+//! product, r = Co_uw / sqrt(S_u S_w) per point), solved by forward substitution (dense) or two
+//! small solves (Kronecker, since (A (x) B) o (C (x) D) = (A o C) (x) (B o D)). The circulant path can
+//! only give a height-independent one-point coherency; it uses the grid mean of r (documented).
+//!
+//! Random phases: ChaCha8 keyed by the seed, one stream per frequency index, drawn in a fixed order,
+//! so the field is bit-identical for any thread count. Frequencies run in parallel with rayon.
+
+use std::time::Instant;
+
+use num_complex::{Complex32, Complex64};
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
+use rayon::prelude::*;
+use realfft::RealFftPlanner;
+use windtrain_core::{Progress, Validate};
+
+use crate::circulant::{Embedding, NEGATIVE_TOLERANCE, min_eigenvalue};
+use crate::coherence::Coherence;
+use crate::config::{CoherenceModel, FactorisationPath, WindConfig};
+use crate::error::WindError;
+use crate::field::{Grid, SynthesisReport, WindField};
+use crate::linalg::{cholesky_repaired, kron_apply, lower_mul, lower_solve};
+use crate::spectrum::Spectra;
+
+/// The factorisation path that will run for a configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Path {
+    /// No coherence: identity factor.
+    Diagonal,
+    /// Kronecker product of lateral and vertical Cholesky factors.
+    Kronecker,
+    /// Circulant embedding with 2-D FFTs.
+    Circulant,
+    /// Dense N x N Cholesky per component.
+    Dense,
+}
+
+impl Path {
+    /// Lower-case name used in reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Path::Diagonal => "diagonal",
+            Path::Kronecker => "kronecker",
+            Path::Circulant => "circulant",
+            Path::Dense => "dense",
+        }
+    }
+}
+
+/// Which path a configuration takes (auto: the fastest exact one).
+pub fn choose_path(cfg: &WindConfig) -> Path {
+    match (cfg.factorisation, cfg.coherence) {
+        (FactorisationPath::Dense, _) => Path::Dense,
+        (FactorisationPath::Kronecker, _) => Path::Kronecker,
+        (FactorisationPath::Circulant, _) => Path::Circulant,
+        (FactorisationPath::Auto, CoherenceModel::None) => Path::Diagonal,
+        (FactorisationPath::Auto, CoherenceModel::PaperProduct) => Path::Kronecker,
+        (FactorisationPath::Auto, _) => Path::Circulant,
+    }
+}
+
+/// The rotor-plane grid of a configuration (nt = 0 when turbulence is off).
+pub fn grid_of(cfg: &WindConfig) -> Grid {
+    let lin = |n: usize, lo: f64, width: f64| -> Vec<f64> {
+        (0..n)
+            .map(|i| lo + width * i as f64 / (n - 1) as f64)
+            .collect()
+    };
+    Grid {
+        y_m: lin(cfg.grid_ny, -0.5 * cfg.grid_width_m, cfg.grid_width_m),
+        z_m: lin(cfg.grid_nz, cfg.grid_bottom_m(), cfg.grid_height_m),
+        dt_s: cfg.dt_s,
+        nt: if cfg.turbulence { cfg.n_steps() } else { 0 },
+    }
+}
+
+/// Highest synthesised frequency index: DC (0) and, for even nt, Nyquist are left at zero.
+fn k_max(nt: usize) -> usize {
+    if nt.is_multiple_of(2) {
+        nt / 2 - 1
+    } else {
+        (nt - 1) / 2
+    }
+}
+
+/// Peak memory estimate of a generation, bytes, on `threads` worker threads.
+pub fn memory_estimate_bytes(cfg: &WindConfig, threads: usize) -> f64 {
+    if !cfg.turbulence {
+        return 0.0;
+    }
+    let n = (cfg.grid_ny * cfg.grid_nz) as f64;
+    let nt = cfg.n_steps() as f64;
+    let kmax = k_max(cfg.n_steps()) as f64;
+    let output = 3.0 * nt * n * 4.0;
+    let spectral = 3.0 * kmax * n * 8.0;
+    let fft_temp = n * nt * 4.0 + threads as f64 * nt * 24.0;
+    let per_thread = match choose_path(cfg) {
+        Path::Dense => 5.0 * n * n * 8.0,
+        Path::Circulant => 16.0 * 4.0 * n * 16.0,
+        Path::Kronecker | Path::Diagonal => 16.0 * n * 16.0,
+    };
+    output + spectral + fft_temp + threads as f64 * per_thread
+}
+
+fn memory_limit_bytes(cfg: &WindConfig) -> f64 {
+    if cfg.memory_limit_mib > 0.0 {
+        return cfg.memory_limit_mib * 1048576.0;
+    }
+    let avail = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
+        s.lines()
+            .find(|l| l.starts_with("MemAvailable:"))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|v| v.parse::<f64>().ok())
+    });
+    avail.map(|kib| kib * 1024.0).unwrap_or(8.0 * 1073741824.0)
+}
+
+/// Seed bytes of the ChaCha generator: the user seed plus a tag for this crate.
+fn rng_for(seed: u64, k: usize) -> ChaCha8Rng {
+    let mut s = [0u8; 32];
+    s[..8].copy_from_slice(&seed.to_le_bytes());
+    s[8..22].copy_from_slice(b"windtrain-wind");
+    let mut r = ChaCha8Rng::from_seed(s);
+    r.set_stream(k as u64);
+    r
+}
+
+fn phases(rng: &mut ChaCha8Rng, n: usize) -> Vec<Complex64> {
+    (0..n)
+        .map(|_| {
+            let u = (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+            Complex64::from_polar(1.0, std::f64::consts::TAU * u)
+        })
+        .collect()
+}
+
+/// Everything the per-frequency work needs, fixed for the whole run.
+struct Setup {
+    spectra: Spectra,
+    coherence: Coherence,
+    ny: usize,
+    nz: usize,
+    dy: f64,
+    dz: f64,
+    z: Vec<f64>,
+    y: Vec<f64>,
+    df: f64,
+    floor: f64,
+    seed: u64,
+    path: Path,
+    embedding: Option<Embedding>,
+}
+
+#[derive(Default, Clone, Copy)]
+struct FreqInfo {
+    fallback: bool,
+    clamped: usize,
+}
+
+impl Setup {
+    fn floor(&self, g: f64) -> f64 {
+        if g < self.floor { 0.0 } else { g }
+    }
+
+    /// Fill `out` (3 n: u, v, w) with the Fourier coefficients of line `k`.
+    fn line(&self, k: usize, out: &mut [Complex32]) -> Result<FreqInfo, WindError> {
+        let f = k as f64 * self.df;
+        let n = self.ny * self.nz;
+        // Amplitudes per height: sqrt(S df / 2); uw coherency r per height.
+        let amp: Vec<[f64; 3]> = self
+            .z
+            .iter()
+            .map(|&z| [0, 1, 2].map(|c| (self.spectra.psd(c, f, z) * self.df * 0.5).sqrt()))
+            .collect();
+        let r: Vec<f64> = self
+            .z
+            .iter()
+            .map(|&z| self.spectra.uw_coherency(f, z))
+            .collect();
+        let mut rng = rng_for(self.seed, k);
+        let n_noise = match (self.path, &self.embedding) {
+            (Path::Circulant, Some(e)) => e.len(),
+            _ => n,
+        };
+        let xa = phases(&mut rng, n_noise);
+        let xv = phases(&mut rng, n_noise);
+        let xb = phases(&mut rng, n_noise);
+        let mut info = FreqInfo::default();
+        let [xu, xv, xw] = match self.path {
+            Path::Diagonal => {
+                let mut w = vec![Complex64::new(0.0, 0.0); n];
+                for p in 0..n {
+                    let c = r[p % self.nz];
+                    w[p] = xa[p] * c + xb[p] * (1.0 - c * c).sqrt();
+                }
+                [xa, xv, w]
+            }
+            Path::Kronecker => self.kronecker(f, &r, &xa, &xv, &xb, &mut info)?,
+            Path::Dense => self.dense(f, &r, &xa, &xv, &xb, &mut info)?,
+            Path::Circulant => match self.circulant(f, &r, &xa, &xv, &xb, &mut info) {
+                Some(x) => x,
+                None => {
+                    info.fallback = true;
+                    let xa = phases(&mut rng, n);
+                    let xv = phases(&mut rng, n);
+                    let xb = phases(&mut rng, n);
+                    self.dense(f, &r, &xa, &xv, &xb, &mut info)?
+                }
+            },
+        };
+        for (c, x) in [xu, xv, xw].iter().enumerate() {
+            for p in 0..n {
+                let a = amp[p % self.nz][c];
+                let v = x[p] * a;
+                out[c * n + p] = Complex32::new(v.re as f32, v.im as f32);
+            }
+        }
+        Ok(info)
+    }
+
+    fn small_factor(&self, c: usize, f: f64, axis: usize) -> Result<Vec<f64>, WindError> {
+        let (m, d) = if axis == 0 {
+            (self.ny, self.dy)
+        } else {
+            (self.nz, self.dz)
+        };
+        let a: Vec<f64> = (0..m * m)
+            .map(|ij| {
+                let lag = (ij / m).abs_diff(ij % m) as f64 * d;
+                self.floor(self.coherence.separable_factor(c, f, axis, lag))
+            })
+            .collect();
+        cholesky_repaired(&a, m).map(|x| x.0).ok_or_else(|| {
+            WindError::Numerical(format!(
+                "lateral/vertical coherence factor failed at {f} Hz"
+            ))
+        })
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn kronecker(
+        &self,
+        f: f64,
+        r: &[f64],
+        xa: &[Complex64],
+        xv: &[Complex64],
+        xb: &[Complex64],
+        info: &mut FreqInfo,
+    ) -> Result<[Vec<Complex64>; 3], WindError> {
+        let (ny, nz) = (self.ny, self.nz);
+        let n = ny * nz;
+        let fy: Vec<Vec<f64>> = (0..3)
+            .map(|c| self.small_factor(c, f, 0))
+            .collect::<Result<_, _>>()?;
+        let fz: Vec<Vec<f64>> = (0..3)
+            .map(|c| self.small_factor(c, f, 1))
+            .collect::<Result<_, _>>()?;
+        let mut out = [
+            vec![Complex64::new(0.0, 0.0); n],
+            vec![Complex64::new(0.0, 0.0); n],
+            vec![Complex64::new(0.0, 0.0); n],
+        ];
+        kron_apply(&fy[0], ny, &fz[0], nz, xa, &mut out[0]);
+        kron_apply(&fy[1], ny, &fz[1], nz, xv, &mut out[1]);
+        // uw weights: (My (x) Mz) c = r with My = Ly_u o Ly_w, Mz = Lz_u o Lz_w.
+        let my: Vec<f64> = fy[0].iter().zip(&fy[2]).map(|(a, b)| a * b).collect();
+        let mz: Vec<f64> = fz[0].iter().zip(&fz[2]).map(|(a, b)| a * b).collect();
+        // R[iy][iz] = r[iz]; C = My^-1 R Mz^-T: solve columns with My, then rows with Mz.
+        let mut cm = vec![0.0; n];
+        let mut col = vec![0.0; ny];
+        for iz in 0..nz {
+            col.iter_mut().for_each(|v| *v = r[iz]);
+            lower_solve(&my, ny, &mut col);
+            for iy in 0..ny {
+                cm[iy * nz + iz] = col[iy];
+            }
+        }
+        for iy in 0..ny {
+            lower_solve(&mz, nz, &mut cm[iy * nz..(iy + 1) * nz]);
+        }
+        let eta = mix(xa, xb, &cm, info);
+        kron_apply(&fy[2], ny, &fz[2], nz, &eta, &mut out[2]);
+        Ok(out)
+    }
+
+    fn dense_factor(&self, c: usize, f: f64) -> Result<Vec<f64>, WindError> {
+        let (ny, nz) = (self.ny, self.nz);
+        let n = ny * nz;
+        let mut a = vec![0.0; n * n];
+        for p in 0..n {
+            for q in 0..=p {
+                let dy = self.y[p / nz] - self.y[q / nz];
+                let dz = self.z[p % nz] - self.z[q % nz];
+                let g = self.floor(self.coherence.gamma(c, f, dy, dz));
+                a[p * n + q] = g;
+                a[q * n + p] = g;
+            }
+        }
+        cholesky_repaired(&a, n).map(|x| x.0).ok_or_else(|| {
+            WindError::Numerical(format!(
+                "the coherence matrix is not positive definite at {f} Hz even with 1e-6 diagonal \
+                 jitter; use a coarser grid or another coherence model"
+            ))
+        })
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn dense(
+        &self,
+        f: f64,
+        r: &[f64],
+        xa: &[Complex64],
+        xv: &[Complex64],
+        xb: &[Complex64],
+        info: &mut FreqInfo,
+    ) -> Result<[Vec<Complex64>; 3], WindError> {
+        let n = self.ny * self.nz;
+        let lu = self.dense_factor(0, f)?;
+        let lv = if self.coherence.u_equals_v() {
+            lu.clone()
+        } else {
+            self.dense_factor(1, f)?
+        };
+        let lw = self.dense_factor(2, f)?;
+        let mut out = [
+            vec![Complex64::new(0.0, 0.0); n],
+            vec![Complex64::new(0.0, 0.0); n],
+            vec![Complex64::new(0.0, 0.0); n],
+        ];
+        lower_mul(&lu, n, xa, &mut out[0]);
+        lower_mul(&lv, n, xv, &mut out[1]);
+        let m: Vec<f64> = lu.iter().zip(&lw).map(|(a, b)| a * b).collect();
+        let mut cm: Vec<f64> = (0..n).map(|p| r[p % self.nz]).collect();
+        lower_solve(&m, n, &mut cm);
+        let eta = mix(xa, xb, &cm, info);
+        lower_mul(&lw, n, &eta, &mut out[2]);
+        Ok(out)
+    }
+
+    #[allow(clippy::type_complexity)]
+    fn circulant(
+        &self,
+        f: f64,
+        r: &[f64],
+        xa: &[Complex64],
+        xv: &[Complex64],
+        xb: &[Complex64],
+        info: &mut FreqInfo,
+    ) -> Option<[Vec<Complex64>; 3]> {
+        let e = self.embedding.as_ref()?;
+        let m = e.len();
+        let lam: Vec<Vec<f64>> = (0..3)
+            .map(|c| {
+                e.eigenvalues(|a, b| {
+                    self.floor(
+                        self.coherence
+                            .gamma(c, f, a as f64 * self.dy, b as f64 * self.dz),
+                    )
+                })
+            })
+            .collect();
+        if lam.iter().any(|l| min_eigenvalue(l) < NEGATIVE_TOLERANCE) {
+            return None;
+        }
+        let sq: Vec<Vec<f64>> = lam
+            .iter()
+            .map(|l| l.iter().map(|v| (v.max(0.0) / m as f64).sqrt()).collect())
+            .collect();
+        // Height-independent uw weight: g = mean sqrt(lambda_u lambda_w) / M-normalised.
+        let g: f64 = sq[0].iter().zip(&sq[2]).map(|(a, b)| a * b).sum();
+        let rbar = r.iter().sum::<f64>() / r.len() as f64;
+        let c = if g > 0.0 { rbar / g } else { 0.0 };
+        let cm = vec![c; m];
+        let eta = mix(xa, xb, &cm, info);
+        let (ny, nz) = (self.ny, self.nz);
+        let mut out: [Vec<Complex64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
+        for (ci, x) in [xa, xv, &eta[..]].iter().enumerate() {
+            let mut v: Vec<Complex64> = x.iter().zip(&sq[ci]).map(|(a, s)| a * *s).collect();
+            e.fft2(&mut v);
+            let mut o = vec![Complex64::new(0.0, 0.0); ny * nz];
+            for iy in 0..ny {
+                o[iy * nz..(iy + 1) * nz].copy_from_slice(&v[iy * e.mz..iy * e.mz + nz]);
+            }
+            out[ci] = o;
+        }
+        Some(out)
+    }
+}
+
+/// eta = c xi_a + sqrt(1 - c^2) xi_b with c clamped to [-1, 1] (counted in `info`).
+fn mix(xa: &[Complex64], xb: &[Complex64], c: &[f64], info: &mut FreqInfo) -> Vec<Complex64> {
+    xa.iter()
+        .zip(xb)
+        .zip(c)
+        .map(|((a, b), &c)| {
+            let c = if c.abs() > 1.0 || !c.is_finite() {
+                info.clamped += 1;
+                if c.is_finite() { c.signum() } else { 0.0 }
+            } else {
+                c
+            };
+            a * c + b * (1.0 - c * c).sqrt()
+        })
+        .collect()
+}
+
+/// Choose the circulant torus: the minimal embedding, padded (doubled, up to 8x per side) until the
+/// eigenvalues are non-negative at a set of test frequencies.
+fn plan_embedding(s: &Setup, kmax: usize) -> Embedding {
+    let (ny, nz) = (s.ny, s.nz);
+    let tests: Vec<f64> = [1usize, 2, 5, 20, 100, kmax / 2, kmax]
+        .iter()
+        .filter(|&&k| k >= 1 && k <= kmax)
+        .map(|&k| k as f64 * s.df)
+        .collect();
+    let mut my = (2 * (ny - 1)).max(2);
+    let mut mz = (2 * (nz - 1)).max(2);
+    for _ in 0..4 {
+        let e = Embedding::new(my, mz);
+        let ok = tests.iter().all(|&f| {
+            (0..3).all(|c| {
+                let l = e.eigenvalues(|a, b| {
+                    s.floor(s.coherence.gamma(c, f, a as f64 * s.dy, b as f64 * s.dz))
+                });
+                min_eigenvalue(&l) >= NEGATIVE_TOLERANCE
+            })
+        });
+        if ok {
+            return e;
+        }
+        my *= 2;
+        mz *= 2;
+    }
+    Embedding::new(my / 2, mz / 2)
+}
+
+/// Generate the wind field of `cfg`: turbulence (if switched on) on the grid plus the analytic
+/// mean flow. With `turbulence = false` this is instant and the field is pure mean flow.
+pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, WindError> {
+    cfg.validate()?;
+    let grid = grid_of(cfg);
+    let spectra = Spectra::new(cfg);
+    let sig = spectra.sigmas_m_s();
+    let mut report = SynthesisReport {
+        path: "none".into(),
+        friction_velocity_m_s: spectra.friction_velocity_m_s,
+        target_sigma_m_s: sig,
+        turbulence_intensity: sig[0] / cfg.mean_speed_m_s,
+        ..SynthesisReport::default()
+    };
+    if !cfg.turbulence {
+        return Ok(WindField::from_parts(cfg.clone(), grid, Vec::new(), report));
+    }
+    let threads = rayon::current_num_threads();
+    let est = memory_estimate_bytes(cfg, threads);
+    let limit = memory_limit_bytes(cfg);
+    report.memory_estimate_mib = est / 1048576.0;
+    if est > limit {
+        return Err(WindError::TooLarge {
+            estimate_mib: est / 1048576.0,
+            limit_mib: limit / 1048576.0,
+        });
+    }
+    let (ny, nz, nt) = (grid.ny(), grid.nz(), grid.nt);
+    let n = ny * nz;
+    let kmax = k_max(nt);
+    let df = 1.0 / (nt as f64 * cfg.dt_s);
+    let path = choose_path(cfg);
+    let mut setup = Setup {
+        spectra,
+        coherence: Coherence::new(cfg.coherence, cfg.mean_speed_m_s, cfg.hub_height_m),
+        ny,
+        nz,
+        dy: cfg.grid_width_m / (ny - 1) as f64,
+        dz: cfg.grid_height_m / (nz - 1) as f64,
+        z: grid.z_m.clone(),
+        y: grid.y_m.clone(),
+        df,
+        floor: cfg.coherence_floor,
+        seed: cfg.seed,
+        path,
+        embedding: None,
+    };
+    if path == Path::Circulant {
+        let e = plan_embedding(&setup, kmax);
+        report.circulant_embedding = [e.my, e.mz];
+        setup.embedding = Some(e);
+    }
+    report.path = path.name().into();
+    report.n_frequencies = kmax;
+    let h = cfg.hub_height_m;
+    let mut band = [0.0; 3];
+    let mut band_uw = 0.0;
+    for k in 1..=kmax {
+        let f = k as f64 * df;
+        for (c, b) in band.iter_mut().enumerate() {
+            *b += setup.spectra.psd(c, f, h) * df;
+        }
+        band_uw += setup.spectra.co_uw(f, h) * df;
+    }
+    report.band_sigma_hub_m_s = band.map(f64::sqrt);
+    report.band_uw_hub_m2_s2 = band_uw;
+
+    progress.set_total(kmax as u64 + 3);
+    let t0 = Instant::now();
+    let mut spec = vec![Complex32::new(0.0, 0.0); 3 * n * kmax];
+    let infos: Vec<FreqInfo> = spec
+        .par_chunks_mut(3 * n)
+        .enumerate()
+        .map(|(i, out)| {
+            progress.check()?;
+            let info = setup.line(i + 1, out)?;
+            progress.advance(1);
+            Ok(info)
+        })
+        .collect::<Result<Vec<_>, WindError>>()?;
+    report.dense_fallback_frequencies = infos.iter().filter(|i| i.fallback).count();
+    report.clamped_uw_weights = infos.iter().map(|i| i.clamped).sum();
+    report.spectral_s = t0.elapsed().as_secs_f64();
+
+    let t1 = Instant::now();
+    let mut data = vec![0.0_f32; 3 * nt * n];
+    let ifft = RealFftPlanner::<f64>::new().plan_fft_inverse(nt);
+    let mut series = vec![0.0_f32; n * nt];
+    for c in 0..3 {
+        progress.check()?;
+        series.par_chunks_mut(nt).enumerate().try_for_each(
+            |(p, out)| -> Result<(), WindError> {
+                let mut input = ifft.make_input_vec();
+                for k in 1..=kmax {
+                    let v = spec[(k - 1) * 3 * n + c * n + p];
+                    input[k] = Complex64::new(v.re as f64, v.im as f64);
+                }
+                let mut x = ifft.make_output_vec();
+                ifft.process(&mut input, &mut x)
+                    .map_err(|e| WindError::Numerical(format!("inverse FFT: {e}")))?;
+                for (o, v) in out.iter_mut().zip(&x) {
+                    *o = *v as f32;
+                }
+                Ok(())
+            },
+        )?;
+        data[c * nt * n..(c + 1) * nt * n]
+            .par_chunks_mut(n)
+            .enumerate()
+            .for_each(|(t, row)| {
+                for (p, o) in row.iter_mut().enumerate() {
+                    *o = series[p * nt + t];
+                }
+            });
+        progress.advance(1);
+    }
+    report.fft_s = t1.elapsed().as_secs_f64();
+    Ok(WindField::from_parts(cfg.clone(), grid, data, report))
+}
