@@ -1,21 +1,620 @@
-//! Turbine files: the project's own TOML description and OpenFAST decks (placeholder until the
-//! readers land).
+//! Turbine files: OpenFAST decks (`.fst` followed to ElastoDyn and AeroDyn15, AeroDyn v15 blade
+//! files, AirfoilInfo v1 polar files) and the project's own TOML turbine description.
+//!
+//! OpenFAST sign conventions are converted to windtrain's: `PreCone` < 0 (upwind) becomes
+//! `cone_rad` > 0, `ShftTilt` < 0 (nose up for an upwind rotor) becomes `tilt_rad` > 0, `OverHang`
+//! < 0 (upwind) becomes `overhang_m` > 0; hub height is `TowerHt + Twr2Shft + OverHang sin(ShftTilt)`.
+//! Blade nodes at the hub radius or within 1 mm of the tip are dropped: the integration adds zero
+//! load there (as CCBlade does with AeroDyn's end nodes). Only the first table of a polar file
+//! is used (AeroDyn's `AFTabMod = 1`), always with linear interpolation.
+//! Every parse error names the file and the line.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
-use crate::{AeroError, Turbine};
+use serde::Deserialize;
 
-/// Load a turbine from a file (project TOML or OpenFAST `.fst`).
-pub fn load_turbine_file(path: &Path) -> Result<Turbine, AeroError> {
-    Err(AeroError::Io {
+use crate::{AeroError, BemSwitches, Blade, Polar, Turbine};
+
+/// Nodes closer than this to the tip radius are treated as the tip node, m.
+const TIP_NODE_TOL_M: f64 = 1e-3;
+
+/// Reads a file's text (the disk, or the embedded NREL 5 MW deck).
+type Reader<'a> = &'a dyn Fn(&Path) -> Result<String, AeroError>;
+
+fn read_disk(path: &Path) -> Result<String, AeroError> {
+    std::fs::read_to_string(path).map_err(|e| AeroError::Io {
         path: path.display().to_string(),
-        message: "turbine files are not supported yet".into(),
+        message: e.to_string(),
     })
 }
 
+/// Strip OpenFAST quotes from a value.
+fn unquote(s: &str) -> &str {
+    s.trim().trim_matches('"').trim_matches('\'')
+}
+
+/// The value of `key` in an OpenFAST "value key - description" file: `(line number, value)`.
+/// A quoted value may contain spaces.
+fn find_key<'t>(text: &'t str, key: &str) -> Option<(usize, &'t str)> {
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim_start();
+        let (value, rest) = if let Some(stripped) = t.strip_prefix('"') {
+            match stripped.find('"') {
+                Some(end) => (&t[..end + 2], &stripped[end + 1..]),
+                None => continue,
+            }
+        } else {
+            match t.find(char::is_whitespace) {
+                Some(end) => (&t[..end], &t[end..]),
+                None => continue,
+            }
+        };
+        if let Some(k) = rest.split_whitespace().next()
+            && k.eq_ignore_ascii_case(key)
+        {
+            return Some((i + 1, value));
+        }
+    }
+    None
+}
+
+fn need<'t>(text: &'t str, key: &str, file: &str) -> Result<(usize, &'t str), AeroError> {
+    find_key(text, key).ok_or_else(|| AeroError::parse(file, 0, format!("key `{key}` not found")))
+}
+
+fn num(text: &str, key: &str, file: &str) -> Result<f64, AeroError> {
+    let (line, v) = need(text, key, file)?;
+    unquote(v)
+        .parse::<f64>()
+        .map_err(|_| AeroError::parse(file, line, format!("{key} = `{v}` is not a number")))
+}
+
+fn flag(text: &str, key: &str, file: &str, default: bool) -> Result<bool, AeroError> {
+    match find_key(text, key) {
+        None => Ok(default),
+        Some((line, v)) => match unquote(v).to_ascii_lowercase().as_str() {
+            "true" | "t" => Ok(true),
+            "false" | "f" => Ok(false),
+            "default" => Ok(default),
+            _ => Err(AeroError::parse(
+                file,
+                line,
+                format!("{key} = `{v}` is not True/False"),
+            )),
+        },
+    }
+}
+
+fn rel(base: &Path, name: &str) -> PathBuf {
+    let p = Path::new(unquote(name));
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        base.parent().unwrap_or(Path::new("")).join(p)
+    }
+}
+
+fn is_comment(t: &str) -> bool {
+    t.is_empty() || t.starts_with('!') || t.starts_with('#')
+}
+
+/// Parse an AirfoilInfo v1 polar file (first table, columns from the AeroDyn `InCol_*` keys).
+pub fn parse_airfoil_info(text: &str, file: &str, columns: [usize; 3]) -> Result<Polar, AeroError> {
+    let (num_line, v) = need(text, "NumAlf", file)?;
+    let n: usize = unquote(v)
+        .parse()
+        .map_err(|_| AeroError::parse(file, num_line, format!("NumAlf = `{v}` is not a count")))?;
+    let (mut a, mut l, mut d) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    let lines: Vec<&str> = text.lines().collect();
+    let mut i = num_line; // 0-based index of the line after NumAlf
+    while a.len() < n {
+        let Some(line) = lines.get(i) else {
+            return Err(AeroError::parse(
+                file,
+                i,
+                format!("NumAlf = {n} but the table ends after {} rows", a.len()),
+            ));
+        };
+        i += 1;
+        let t = line.trim();
+        if is_comment(t) {
+            continue;
+        }
+        let f: Vec<&str> = t.split_whitespace().collect();
+        let mut v = [0.0; 3];
+        for (j, &c) in columns.iter().enumerate() {
+            let s = f.get(c.saturating_sub(1)).ok_or_else(|| {
+                AeroError::parse(
+                    file,
+                    i,
+                    format!("row has {} columns, needs column {c}", f.len()),
+                )
+            })?;
+            v[j] = s
+                .parse()
+                .map_err(|_| AeroError::parse(file, i, format!("`{s}` is not a number")))?;
+        }
+        a.push(v[0]);
+        l.push(v[1]);
+        d.push(v[2]);
+    }
+    let name = Path::new(file)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| file.to_string());
+    Polar::from_degrees(name, &a, l, d)
+        .map_err(|e| AeroError::parse(file, num_line, format!("table after NumAlf: {e}")))
+}
+
+/// One row of an AeroDyn v15 blade file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BladeNode {
+    /// Span from the blade root, m.
+    pub span_m: f64,
+    /// Twist, deg.
+    pub twist_deg: f64,
+    /// Chord, m.
+    pub chord_m: f64,
+    /// Airfoil id (1-based).
+    pub af_id: usize,
+}
+
+/// Parse an AeroDyn v15 blade file (`NumBlNds`, two header rows, then `BlSpn BlCrvAC BlSwpAC
+/// BlCrvAng BlTwist BlChord BlAFID ...`).
+pub fn parse_aerodyn_blade(text: &str, file: &str) -> Result<Vec<BladeNode>, AeroError> {
+    let (nl, v) = need(text, "NumBlNds", file)?;
+    let n: usize = unquote(v)
+        .parse()
+        .map_err(|_| AeroError::parse(file, nl, format!("NumBlNds = `{v}` is not a count")))?;
+    let lines: Vec<&str> = text.lines().collect();
+    let mut i = nl + 2; // skip the names and units rows
+    let mut nodes: Vec<BladeNode> = Vec::with_capacity(n);
+    while nodes.len() < n {
+        let Some(line) = lines.get(i) else {
+            return Err(AeroError::parse(
+                file,
+                i,
+                format!("NumBlNds = {n} but only {} rows follow", nodes.len()),
+            ));
+        };
+        i += 1;
+        let t = line.trim();
+        if is_comment(t) {
+            continue;
+        }
+        let f: Vec<&str> = t.split_whitespace().collect();
+        if f.len() < 7 {
+            return Err(AeroError::parse(
+                file,
+                i,
+                format!(
+                    "blade row needs 7 columns (BlSpn .. BlAFID), has {}",
+                    f.len()
+                ),
+            ));
+        }
+        let p = |k: usize| -> Result<f64, AeroError> {
+            f[k].parse::<f64>()
+                .map_err(|_| AeroError::parse(file, i, format!("`{}` is not a number", f[k])))
+        };
+        let id = p(6)?;
+        if id < 1.0 || id.fract() != 0.0 {
+            return Err(AeroError::parse(
+                file,
+                i,
+                format!("BlAFID = {id} is not an airfoil id"),
+            ));
+        }
+        let node = BladeNode {
+            span_m: p(0)?,
+            twist_deg: p(4)?,
+            chord_m: p(5)?,
+            af_id: id as usize,
+        };
+        if !(node.chord_m > 0.0) {
+            return Err(AeroError::parse(
+                file,
+                i,
+                format!("BlChord = {} must be positive", node.chord_m),
+            ));
+        }
+        if let Some(prev) = nodes.last()
+            && node.span_m <= prev.span_m
+        {
+            return Err(AeroError::parse(
+                file,
+                i,
+                "BlSpn must increase from row to row",
+            ));
+        }
+        nodes.push(node);
+    }
+    Ok(nodes)
+}
+
+/// Build a blade from AeroDyn nodes: `r = hub + span`; nodes at the hub or the tip are dropped.
+pub fn blade_from_nodes(
+    nodes: &[BladeNode],
+    polars: Vec<Polar>,
+    hub_radius_m: f64,
+    tip_radius_m: f64,
+) -> Result<Blade, AeroError> {
+    let mut b = Blade {
+        r_m: vec![],
+        chord_m: vec![],
+        twist_rad: vec![],
+        polar_index: vec![],
+        polars,
+    };
+    for n in nodes {
+        let r = hub_radius_m + n.span_m;
+        if r <= hub_radius_m + 1e-9 || r >= tip_radius_m - TIP_NODE_TOL_M {
+            continue;
+        }
+        if n.af_id > b.polars.len() {
+            return Err(AeroError::Blade(format!(
+                "node at r = {r} m uses airfoil {} but only {} airfoil files are listed",
+                n.af_id,
+                b.polars.len()
+            )));
+        }
+        b.r_m.push(r);
+        b.chord_m.push(n.chord_m);
+        b.twist_rad.push(n.twist_deg.to_radians());
+        b.polar_index.push(n.af_id - 1);
+    }
+    b.validate(hub_radius_m, tip_radius_m)?;
+    Ok(b)
+}
+
+/// Load an AeroDyn15 primary file: air density, switches, polars (in `AFNames` order) and the
+/// blade-1 file.
+fn load_aerodyn15(
+    path: &Path,
+    read: Reader,
+) -> Result<(f64, BemSwitches, Vec<Polar>, Vec<BladeNode>), AeroError> {
+    let file = path.display().to_string();
+    let text = read(path)?;
+    let rho = num(&text, "AirDens", &file)?;
+    let switches = BemSwitches {
+        tip_loss: flag(&text, "TipLoss", &file, true)?,
+        hub_loss: flag(&text, "HubLoss", &file, true)?,
+        high_induction: true,
+        wake_rotation: flag(&text, "TanInd", &file, true)?,
+        drag_in_induction: flag(&text, "AIDrag", &file, true)?,
+    };
+    let col = |k: &str, d: usize| -> Result<usize, AeroError> {
+        match find_key(&text, k) {
+            None => Ok(d),
+            Some((l, v)) => unquote(v)
+                .parse()
+                .map_err(|_| AeroError::parse(&file, l, format!("{k} = `{v}` is not a column"))),
+        }
+    };
+    let columns = [
+        col("InCol_Alfa", 1)?,
+        col("InCol_Cl", 2)?,
+        col("InCol_Cd", 3)?,
+    ];
+    let n_af = num(&text, "NumAFfiles", &file)?;
+    if !(n_af >= 1.0 && n_af.fract() == 0.0) {
+        return Err(AeroError::parse(
+            &file,
+            0,
+            format!("NumAFfiles = {n_af} is not a count"),
+        ));
+    }
+    let (af_line, first) = need(&text, "AFNames", &file)?;
+    let lines: Vec<&str> = text.lines().collect();
+    let mut names = vec![first.to_string()];
+    let mut i = af_line;
+    while names.len() < n_af as usize {
+        let line = lines.get(i).ok_or_else(|| {
+            AeroError::parse(
+                &file,
+                i,
+                format!("NumAFfiles = {n_af} but the list ends early"),
+            )
+        })?;
+        i += 1;
+        let t = line.trim();
+        if is_comment(t) {
+            continue;
+        }
+        let name = if let Some(s) = t.strip_prefix('"') {
+            s.split('"').next().unwrap_or("").to_string()
+        } else {
+            t.split_whitespace().next().unwrap_or("").to_string()
+        };
+        names.push(name);
+    }
+    let mut polars = Vec::with_capacity(names.len());
+    for n in &names {
+        let p = rel(path, n);
+        let t = read(&p)?;
+        polars.push(parse_airfoil_info(&t, &p.display().to_string(), columns)?);
+    }
+    let (_, bl) = need(&text, "ADBlFile(1)", &file)?;
+    let bp = rel(path, bl);
+    let nodes = parse_aerodyn_blade(&read(&bp)?, &bp.display().to_string())?;
+    Ok((rho, switches, polars, nodes))
+}
+
+/// Load an OpenFAST deck: the `.fst` file followed to its ElastoDyn (blade count, radii, cone,
+/// tilt, overhang, hub height, rotor speed, pitch) and AeroDyn15 files.
+fn load_fst_with(path: &Path, read: Reader) -> Result<Turbine, AeroError> {
+    let file = path.display().to_string();
+    let fst = read(path)?;
+    let (_, ed) = need(&fst, "EDFile", &file)?;
+    let (_, ad) = need(&fst, "AeroFile", &file)?;
+    let ed_path = rel(path, ed);
+    let ed_file = ed_path.display().to_string();
+    let ed_text = read(&ed_path)?;
+    let g = |k: &str| num(&ed_text, k, &ed_file);
+    let n_blades = g("NumBl")?;
+    if !(n_blades >= 1.0 && n_blades.fract() == 0.0) {
+        return Err(AeroError::parse(
+            &ed_file,
+            0,
+            format!("NumBl = {n_blades} is not a count"),
+        ));
+    }
+    let tip = g("TipRad")?;
+    let hub = g("HubRad")?;
+    let precone = g("PreCone(1)")?;
+    let overhang = g("OverHang")?;
+    let tilt = g("ShftTilt")?;
+    let hub_height = g("TowerHt")? + g("Twr2Shft")? + overhang * tilt.to_radians().sin();
+    let rpm = g("RotSpeed")?;
+    let pitch = g("BlPitch(1)")?;
+    let (rho, switches, polars, nodes) = load_aerodyn15(&rel(path, ad), read)?;
+    let blade = blade_from_nodes(&nodes, polars, hub, tip)?;
+    let t = Turbine {
+        name: path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        provenance: format!("OpenFAST deck {file}"),
+        n_blades: n_blades as usize,
+        hub_radius_m: hub,
+        tip_radius_m: tip,
+        hub_height_m: hub_height,
+        overhang_m: -overhang,
+        tilt_rad: -tilt.to_radians(),
+        cone_rad: -precone.to_radians(),
+        rho_kg_m3: rho,
+        blade,
+        rotor_speed_rpm: if rpm > 0.0 { rpm } else { 12.1 },
+        pitch_rad: pitch.to_radians(),
+        switches,
+    };
+    t.validate()?;
+    Ok(t)
+}
+
+/// Load an OpenFAST `.fst` deck from disk.
+pub fn load_fst(path: &Path) -> Result<Turbine, AeroError> {
+    load_fst_with(path, &read_disk)
+}
+
+/// The project's own turbine description (TOML). Angles in degrees. The blade is either inline
+/// (`r_m`, `chord_m`, `twist_deg`, `polar` indices into `polar_files`) or an AeroDyn blade file;
+/// polar files are AirfoilInfo (`.dat`) or CSV (`alpha_deg,cl,cd`), relative to the TOML file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TurbineFile {
+    /// Name.
+    pub name: String,
+    /// One-line provenance of the data.
+    #[serde(default)]
+    pub provenance: String,
+    /// Number of blades.
+    pub n_blades: usize,
+    /// Hub radius, m.
+    pub hub_radius_m: f64,
+    /// Tip radius, m.
+    pub tip_radius_m: f64,
+    /// Hub height, m.
+    pub hub_height_m: f64,
+    /// Overhang (positive upwind), m.
+    #[serde(default)]
+    pub overhang_m: f64,
+    /// Shaft tilt (positive nose up), deg.
+    #[serde(default)]
+    pub tilt_deg: f64,
+    /// Cone (positive upwind), deg.
+    #[serde(default)]
+    pub cone_deg: f64,
+    /// Air density, kg/m^3.
+    #[serde(default = "default_rho")]
+    pub rho_kg_m3: f64,
+    /// Rotor speed, rpm.
+    pub rotor_speed_rpm: f64,
+    /// Pitch, deg.
+    #[serde(default)]
+    pub pitch_deg: f64,
+    /// Polar files (AirfoilInfo `.dat` or CSV).
+    pub polar_files: Vec<String>,
+    /// AeroDyn v15 blade file (alternative to the inline arrays); `BlAFID` indexes `polar_files`.
+    #[serde(default)]
+    pub aerodyn_blade_file: Option<String>,
+    /// Element radii from the apex, m.
+    #[serde(default)]
+    pub r_m: Vec<f64>,
+    /// Chords, m.
+    #[serde(default)]
+    pub chord_m: Vec<f64>,
+    /// Twists, deg.
+    #[serde(default)]
+    pub twist_deg: Vec<f64>,
+    /// Polar index (0-based into `polar_files`) per element.
+    #[serde(default)]
+    pub polar: Vec<usize>,
+}
+
+fn default_rho() -> f64 {
+    1.225
+}
+
+/// Load the project's TOML turbine description.
+pub fn load_turbine_toml(path: &Path) -> Result<Turbine, AeroError> {
+    let file = path.display().to_string();
+    let text = read_disk(path)?;
+    let tf: TurbineFile = toml::from_str(&text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| text[..s.start.min(text.len())].lines().count().max(1))
+            .unwrap_or(0);
+        AeroError::parse(&file, line, e.message().to_string())
+    })?;
+    let mut polars = Vec::with_capacity(tf.polar_files.len());
+    for pf in &tf.polar_files {
+        let p = rel(path, pf);
+        let t = read_disk(&p)?;
+        let pname = p.display().to_string();
+        if pf.to_ascii_lowercase().ends_with(".csv") {
+            let stem = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            polars.push(Polar::from_csv_str(&stem, &t, &pname)?);
+        } else {
+            polars.push(parse_airfoil_info(&t, &pname, [1, 2, 3])?);
+        }
+    }
+    let blade = if let Some(bf) = &tf.aerodyn_blade_file {
+        let p = rel(path, bf);
+        let nodes = parse_aerodyn_blade(&read_disk(&p)?, &p.display().to_string())?;
+        blade_from_nodes(&nodes, polars, tf.hub_radius_m, tf.tip_radius_m)?
+    } else {
+        let b = Blade {
+            r_m: tf.r_m.clone(),
+            chord_m: tf.chord_m.clone(),
+            twist_rad: tf.twist_deg.iter().map(|d| d.to_radians()).collect(),
+            polar_index: tf.polar.clone(),
+            polars,
+        };
+        b.validate(tf.hub_radius_m, tf.tip_radius_m)
+            .map_err(|e| AeroError::parse(&file, 0, e.to_string()))?;
+        b
+    };
+    let t = Turbine {
+        name: tf.name,
+        provenance: tf.provenance,
+        n_blades: tf.n_blades,
+        hub_radius_m: tf.hub_radius_m,
+        tip_radius_m: tf.tip_radius_m,
+        hub_height_m: tf.hub_height_m,
+        overhang_m: tf.overhang_m,
+        tilt_rad: tf.tilt_deg.to_radians(),
+        cone_rad: tf.cone_deg.to_radians(),
+        rho_kg_m3: tf.rho_kg_m3,
+        blade,
+        rotor_speed_rpm: tf.rotor_speed_rpm,
+        pitch_rad: tf.pitch_deg.to_radians(),
+        switches: BemSwitches::default(),
+    };
+    t.validate()?;
+    Ok(t)
+}
+
+/// Load a turbine from a file: `.fst` (OpenFAST deck) or anything else as project TOML.
+pub fn load_turbine_file(path: &Path) -> Result<Turbine, AeroError> {
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    if ext == "fst" {
+        load_fst(path)
+    } else {
+        load_turbine_toml(path)
+    }
+}
+
+macro_rules! embed {
+    ($($name:literal),* $(,)?) => {
+        &[$(($name, include_str!(concat!("../../../data/turbines/nrel5mw/", $name)))),*]
+    };
+}
+
+/// The NREL 5 MW deck files, embedded (ROSCO 2.10.6 wheel, Apache-2.0).
+const NREL5MW_FILES: &[(&str, &str)] = embed!(
+    "NREL-5MW.fst",
+    "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat",
+    "NRELOffshrBsline5MW_Onshore_AeroDyn15.dat",
+    "NRELOffshrBsline5MW_AeroDyn_blade.dat",
+    "Airfoils/Cylinder1.dat",
+    "Airfoils/Cylinder2.dat",
+    "Airfoils/DU40_A17.dat",
+    "Airfoils/DU35_A17.dat",
+    "Airfoils/DU30_A17.dat",
+    "Airfoils/DU25_A17.dat",
+    "Airfoils/DU21_A17.dat",
+    "Airfoils/NACA64_A17.dat",
+);
+
+fn read_embedded(path: &Path) -> Result<String, AeroError> {
+    let key = path.strip_prefix("nrel5mw").unwrap_or(path);
+    NREL5MW_FILES
+        .iter()
+        .find(|(n, _)| Path::new(n) == key)
+        .map(|(_, t)| t.to_string())
+        .ok_or_else(|| AeroError::Io {
+            path: path.display().to_string(),
+            message: "not part of the embedded NREL 5 MW deck".into(),
+        })
+}
+
 impl Turbine {
-    /// The NREL 5 MW reference rotor (ROSCO test deck).
+    /// The NREL 5 MW reference rotor from the ROSCO test deck (embedded; the deck's 2.5 deg
+    /// precone, 5 deg tilt and 12.1 rpm are kept; AeroDyn switches as in the deck).
     pub fn nrel5mw() -> Result<Turbine, AeroError> {
-        Err(AeroError::Turbine("nrel5mw not available yet".into()))
+        let mut t = load_fst_with(Path::new("nrel5mw/NREL-5MW.fst"), &read_embedded)?;
+        t.name = "nrel5mw".into();
+        t.provenance = "NREL 5 MW reference rotor, OpenFAST deck from the rosco 2.10.6 wheel \
+                        (Examples/Test_Cases/NREL-5MW, Apache-2.0)"
+            .into();
+        Ok(t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nrel5mw_deck_loads() {
+        let t = Turbine::nrel5mw().unwrap();
+        assert_eq!(t.n_blades, 3);
+        assert_eq!(t.blade.len(), 17); // 19 AeroDyn nodes minus hub and tip nodes
+        assert!((t.hub_height_m - 90.0).abs() < 0.01, "{}", t.hub_height_m);
+        assert!((t.cone_rad.to_degrees() - 2.5).abs() < 1e-12);
+        assert_eq!(t.blade.polars.len(), 8);
+    }
+
+    #[test]
+    fn errors_name_file_and_line() {
+        let bad = "! c\n 3 NumAlf ! n\n -180 0 0.1\n 0 x 0.1\n 180 0 0.1\n";
+        let e = parse_airfoil_info(bad, "foo.dat", [1, 2, 3])
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("foo.dat:4:"), "{e}");
+        let short = "! c\n 3 NumAlf ! n\n -180 0 0.1\n 0 0 0.1\n";
+        let e = parse_airfoil_info(short, "s.dat", [1, 2, 3])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("s.dat") && e.contains("ends after 2 rows"),
+            "{e}"
+        );
+        let negcd = "! c\n 3 NumAlf ! n\n -180 0 0.1\n 0 0 -0.1\n 180 0 0.1\n";
+        let e = parse_airfoil_info(negcd, "n.dat", [1, 2, 3])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("n.dat:2") && e.contains("negative drag"), "{e}");
     }
 }
