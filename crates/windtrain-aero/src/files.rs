@@ -215,7 +215,7 @@ pub fn parse_aerodyn_blade(text: &str, file: &str) -> Result<Vec<BladeNode>, Aer
             chord_m: p(5)?,
             af_id: id as usize,
         };
-        if !(node.chord_m > 0.0) {
+        if node.chord_m.is_nan() || node.chord_m <= 0.0 {
             return Err(AeroError::parse(
                 file,
                 i,

@@ -3,6 +3,8 @@
 //! the induction, no precone, tilt or shear. Reference numbers and the script that made them:
 //! scripts/peers/aero/ccblade_reference.{py,json} (also /work/shared/reference/bem.md section 4).
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use windtrain_aero::{OperatingPoint, Turbine, steady_point};
 
 /// CCBlade (linear polars) Cp and Ct at TSR 3..11 (bem.md section 4 table).
