@@ -11,9 +11,11 @@
 //! - [`sweep`]: the parallel, resumable sweep driver;
 //! - [`plot`] and [`report`]: SVG figures and the self-contained `report.html`.
 
+pub mod analyses;
 pub mod contribution;
 pub mod error;
 pub mod loadsharing;
+pub mod pipeline;
 pub mod plot;
 pub mod report;
 pub mod scenario;
@@ -21,4 +23,7 @@ pub mod sweep;
 pub mod timeseries;
 
 pub use error::StudyError;
+pub use pipeline::{
+    AeroSeries, GearSeries, GlobalLoadSharing, RunResult, aero_stage, gear_stage, run_scenario,
+};
 pub use scenario::{PaperConfig, Scenario, SimulationConfig, StudyConfig, SweepAxis};

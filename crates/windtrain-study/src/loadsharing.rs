@@ -69,9 +69,12 @@ pub struct WindowStats {
     pub window_end_s: f64,
     /// Samples per planet in the window.
     pub samples: usize,
+    /// Values in the window left out because their mesh set was unloaded (sl undefined).
+    pub unloaded_values: usize,
 }
 
-/// Statistics of `sl[i][t]` on `time_s` over `t >= transient_s`.
+/// Statistics of `sl[i][t]` on `time_s` over `t >= transient_s`; non-finite values (unloaded
+/// mesh sets) are left out and counted.
 pub fn window_stats(
     time_s: &[f64],
     sl: &[Vec<f64>],
@@ -90,16 +93,16 @@ pub fn window_stats(
     let mut sum = 0.0;
     let mut sum2 = 0.0;
     let mut count = 0usize;
+    let mut unloaded = 0usize;
     for series in sl {
         for &k in &idx {
             let v = *series.get(k).ok_or_else(|| {
                 StudyError::Data("load sharing series shorter than its time column".into())
             })?;
             if !v.is_finite() {
-                return Err(StudyError::Data(format!(
-                    "non-finite load-sharing value at t = {} s",
-                    time_s[k]
-                )));
+                // An unloaded mesh set (the gear stage marks its sl as NaN): excluded, counted.
+                unloaded += 1;
+                continue;
             }
             max = max.max(v);
             min = min.min(v);
@@ -107,6 +110,11 @@ pub fn window_stats(
             sum2 += v * v;
             count += 1;
         }
+    }
+    if count == 0 {
+        return Err(StudyError::Data(
+            "no loaded samples in the load-sharing window (every mesh set unloaded)".into(),
+        ));
     }
     let mean = sum / count as f64;
     let var = (sum2 / count as f64 - mean * mean).max(0.0);
@@ -120,6 +128,7 @@ pub fn window_stats(
         window_start_s: time_s[idx[0]],
         window_end_s: time_s[idx[idx.len() - 1]],
         samples: idx.len(),
+        unloaded_values: unloaded,
     })
 }
 

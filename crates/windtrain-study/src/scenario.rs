@@ -12,8 +12,11 @@
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use windtrain_aero::{AeroRunConfig, TurbineConfig};
 use windtrain_core::validate::{in_range, in_range_usize, non_negative, positive};
 use windtrain_core::{ConfigError, Validate};
+use windtrain_gear::{GearSimConfig, GearboxConfig};
+use windtrain_wind::WindConfig;
 
 /// Time settings of a run, shared by every stage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -179,12 +182,101 @@ pub struct StudyConfig {
     pub paper: PaperConfig,
 }
 
+/// Keys of the wind configuration that the scenario sets from elsewhere.
+pub const WIND_OWNED_ELSEWHERE: &[(&str, &str)] = &[
+    ("duration_s", "simulation.duration_s"),
+    ("seed", "simulation.seed"),
+    ("hub_height_m", "the turbine model (turbine.kind)"),
+    ("overhang_m", "the turbine model (turbine.kind)"),
+];
+
+/// Keys of the aerodynamic run configuration that the scenario sets from elsewhere.
+pub const AERO_OWNED_ELSEWHERE: &[(&str, &str)] = &[("duration_s", "simulation.duration_s")];
+
+/// Keys of the gearbox configuration that the scenario sets from elsewhere.
+pub const GEARBOX_OWNED_ELSEWHERE: &[(&str, &str)] =
+    &[("carrier_speed_rpm", "turbine.rotor_speed_rpm")];
+
+/// Keys of the gear integrator configuration that the scenario sets from elsewhere.
+pub const GEAR_SOLVER_OWNED_ELSEWHERE: &[(&str, &str)] = &[
+    ("duration_s", "simulation.duration_s"),
+    ("transient_s", "simulation.transient_s"),
+    ("output_rate_hz", "simulation.output_rate_hz"),
+];
+
+mod gearbox_section {
+    use super::{GEARBOX_OWNED_ELSEWHERE, section};
+    use serde::{Deserializer, Serializer};
+    use windtrain_gear::GearboxConfig;
+    pub fn serialize<S: Serializer>(v: &GearboxConfig, s: S) -> Result<S::Ok, S::Error> {
+        section::serialize(v, GEARBOX_OWNED_ELSEWHERE, s)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<GearboxConfig, D::Error> {
+        section::deserialize(d, GEARBOX_OWNED_ELSEWHERE)
+    }
+}
+
+mod gear_solver_section {
+    use super::{GEAR_SOLVER_OWNED_ELSEWHERE, section};
+    use serde::{Deserializer, Serializer};
+    use windtrain_gear::GearSimConfig;
+    pub fn serialize<S: Serializer>(v: &GearSimConfig, s: S) -> Result<S::Ok, S::Error> {
+        section::serialize(v, GEAR_SOLVER_OWNED_ELSEWHERE, s)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<GearSimConfig, D::Error> {
+        section::deserialize(d, GEAR_SOLVER_OWNED_ELSEWHERE)
+    }
+}
+
+mod wind_section {
+    use super::{WIND_OWNED_ELSEWHERE, section};
+    use serde::{Deserializer, Serializer};
+    use windtrain_wind::WindConfig;
+    pub fn serialize<S: Serializer>(v: &WindConfig, s: S) -> Result<S::Ok, S::Error> {
+        section::serialize(v, WIND_OWNED_ELSEWHERE, s)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<WindConfig, D::Error> {
+        section::deserialize(d, WIND_OWNED_ELSEWHERE)
+    }
+}
+
+mod aero_section {
+    use super::{AERO_OWNED_ELSEWHERE, section};
+    use serde::{Deserializer, Serializer};
+    use windtrain_aero::AeroRunConfig;
+    pub fn serialize<S: Serializer>(v: &AeroRunConfig, s: S) -> Result<S::Ok, S::Error> {
+        section::serialize(v, AERO_OWNED_ELSEWHERE, s)
+    }
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<AeroRunConfig, D::Error> {
+        section::deserialize(d, AERO_OWNED_ELSEWHERE)
+    }
+}
+
 /// Every input of one run.
+///
+/// Sections: `simulation` (duration, transient, output rate, seed: passed to every stage),
+/// `wind` (the wind stage's configuration without duration, seed, hub height and overhang),
+/// `turbine` (rotor model, speed, pitch, BEM switches), `aero` (time stepping of the rotor,
+/// without the duration), `gearbox` and `gear_solver`, and `study`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct Scenario {
     /// Duration, transient, output rate and seed, passed to every stage.
     pub simulation: SimulationConfig,
+    /// Wind field (effects switches, speed, shear, tower, grid, spectrum).
+    #[serde(with = "wind_section")]
+    pub wind: WindConfig,
+    /// Turbine model and operating point.
+    pub turbine: TurbineConfig,
+    /// Rotor time stepping (dt, start time, initial azimuth, dynamic inflow).
+    #[serde(with = "aero_section")]
+    pub aero: AeroRunConfig,
+    /// Herringbone planetary stage (Table 2, supports, transmission errors).
+    #[serde(with = "gearbox_section")]
+    pub gearbox: GearboxConfig,
+    /// Gear time integration (RK4 step or its margin to the stability limit).
+    #[serde(with = "gear_solver_section")]
+    pub gear_solver: GearSimConfig,
     /// Sweeps and the paper report's resolution.
     pub study: StudyConfig,
 }
@@ -194,6 +286,8 @@ impl Validate for Scenario {
         self.simulation
             .validate()
             .map_err(|e| e.prefixed("simulation"))?;
+        self.validate_cross_sections()?;
+        self.stage_configs()?;
         self.study
             .paper
             .validate()
@@ -203,7 +297,107 @@ impl Validate for Scenario {
     }
 }
 
+/// The stage configurations of a scenario with every shared value filled in.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageConfigs {
+    /// The wind configuration handed to `windtrain_wind::generate`.
+    pub wind: WindConfig,
+    /// The rotor run handed to `windtrain_aero::simulate`.
+    pub aero: AeroRunConfig,
+    /// The turbine model built from `turbine`.
+    pub turbine: windtrain_aero::Turbine,
+    /// The gearbox handed to `windtrain_gear::GearModel::new`.
+    pub gearbox: GearboxConfig,
+    /// The integrator settings handed to `windtrain_gear::simulate`.
+    pub gear_solver: GearSimConfig,
+}
+
 impl Scenario {
+    /// The stage configurations with the shared values (duration, seed, hub height, overhang)
+    /// filled in from where the scenario keeps them, each validated with its section's prefix.
+    pub fn stage_configs(&self) -> Result<StageConfigs, ConfigError> {
+        self.turbine.validate().map_err(|e| e.prefixed("turbine"))?;
+        let turbine = self.turbine.to_turbine().map_err(|e| {
+            ConfigError::inconsistent(&["turbine.kind"], format!("cannot build the turbine: {e}"))
+        })?;
+        let mut aero = self.aero.clone();
+        aero.duration_s = self.simulation.duration_s;
+        aero.validate().map_err(|e| e.prefixed("aero"))?;
+        let mut wind = self.wind.clone();
+        // The field must cover the rotor's run from its start time, plus two steps for the
+        // interpolation at the last sample.
+        wind.duration_s =
+            (aero.start_time_s + self.simulation.duration_s + 2.0 * wind.dt_s).max(4.0 * wind.dt_s);
+        wind.seed = self.simulation.seed;
+        wind.hub_height_m = turbine.hub_height_m;
+        wind.overhang_m = turbine.overhang_m;
+        wind.validate().map_err(|e| e.prefixed("wind"))?;
+        let mut gearbox = self.gearbox.clone();
+        gearbox.carrier_speed_rpm = self.turbine.rotor_speed_rpm;
+        gearbox.validate().map_err(|e| e.prefixed("gearbox"))?;
+        let mut gear_solver = self.gear_solver.clone();
+        gear_solver.duration_s = self.simulation.duration_s;
+        gear_solver.transient_s = self.simulation.transient_s;
+        gear_solver.output_rate_hz = self.simulation.output_rate_hz;
+        gear_solver
+            .validate()
+            .map_err(|e| e.prefixed("gear_solver"))?;
+        Ok(StageConfigs {
+            wind,
+            aero,
+            turbine,
+            gearbox,
+            gear_solver,
+        })
+    }
+
+    /// Checks that involve more than one section.
+    fn validate_cross_sections(&self) -> Result<(), ConfigError> {
+        let w = &self.wind;
+        if w.tower_shadow && !(w.tower_top_radius_m > 0.0 && w.tower_base_radius_m > 0.0) {
+            return Err(ConfigError::inconsistent(
+                &[
+                    "wind.tower_shadow",
+                    "wind.tower_top_radius_m",
+                    "wind.tower_base_radius_m",
+                ],
+                "tower shadow needs a tower: give positive tower radii or set tower_shadow = false",
+            ));
+        }
+        let turbine = self.turbine.to_turbine().map_err(|e| {
+            ConfigError::inconsistent(&["turbine.kind"], format!("cannot build the turbine: {e}"))
+        })?;
+        let d = 2.0 * turbine.tip_radius_m;
+        for (name, extent) in [
+            ("wind.grid_width_m", w.grid_width_m),
+            ("wind.grid_height_m", w.grid_height_m),
+        ] {
+            if extent < d {
+                return Err(ConfigError::inconsistent(
+                    &[name, "turbine.kind"],
+                    format!("the wind grid ({extent} m) does not cover the rotor diameter ({d} m)"),
+                ));
+            }
+        }
+        if w.tower_shadow {
+            for (name, r) in [
+                ("wind.tower_top_radius_m", w.tower_top_radius_m),
+                ("wind.tower_base_radius_m", w.tower_base_radius_m),
+            ] {
+                if r >= turbine.overhang_m {
+                    return Err(ConfigError::inconsistent(
+                        &[name, "wind.tower_shadow", "turbine.kind"],
+                        format!(
+                            "the tower ({r} m radius) would reach the rotor plane {} m upwind of its axis (the turbine's overhang)",
+                            turbine.overhang_m
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The scenario as a JSON value tree (the form sweeps edit).
     pub fn to_value(&self) -> Result<Value, ConfigError> {
         serde_json::to_value(self).map_err(|e| ConfigError::Parse {
@@ -417,6 +611,51 @@ mod tests {
         .to_string();
         assert!(e.contains("study.sweep[0].parameter"), "{e}");
         assert!(e.contains("simulation.no_such_field"), "{e}");
+    }
+
+    #[test]
+    fn shared_keys_live_in_one_place() {
+        let e = from_str_strict::<Scenario>("[wind]\nduration_s = 5.0\n", ConfigFormat::Toml)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("simulation.duration_s"), "{e}");
+        let e = from_str_strict::<Scenario>("[aero]\nduration_s = 5.0\n", ConfigFormat::Toml)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("simulation.duration_s"), "{e}");
+        let s: Scenario = from_str_strict(
+            "[simulation]\nduration_s = 7.0\nseed = 4\n",
+            ConfigFormat::Toml,
+        )
+        .unwrap();
+        let c = s.stage_configs().unwrap();
+        assert_eq!(c.aero.duration_s, 7.0);
+        assert_eq!(c.wind.seed, 4);
+        assert!(c.wind.duration_s >= 7.0 + c.aero.start_time_s);
+        assert_eq!(c.wind.hub_height_m, c.turbine.hub_height_m);
+    }
+
+    #[test]
+    fn tower_shadow_without_tower_is_refused() {
+        let mut s = Scenario::default();
+        s.wind.tower_top_radius_m = 0.0;
+        let e = s.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("wind.tower_shadow") && e.contains("wind.tower_top_radius_m"),
+            "{e}"
+        );
+        s.wind.tower_shadow = false;
+        // Without shadow the radius is unused, but the wind stage still wants it positive.
+        s.wind.tower_top_radius_m = 3.5;
+        let e = s.validate().unwrap_err().to_string();
+        assert!(e.contains("wind.tower_top_radius_m"), "{e}");
+        let e = from_str_strict::<Scenario>("[wind]\ngrid_width_m = 40.0\n", ConfigFormat::Toml)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("wind.grid_width_m") && e.contains("turbine.kind"),
+            "{e}"
+        );
     }
 
     #[test]

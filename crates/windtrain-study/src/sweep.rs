@@ -92,7 +92,8 @@ fn read_case<R: DeserializeOwned>(path: &Path, case: &SweepCase) -> Result<Optio
 /// With `dir`, each result is written to `dir/cases/<id>.json` as soon as it is computed; with
 /// `resume` too, existing matching files are read instead of recomputed. `progress` counts cases;
 /// cancellation stops before the next case starts and returns `Cancelled` (files already written
-/// stay). Results are returned in case order.
+/// stay). Results are returned in case order. The cases are added to `progress`'s total, so
+/// several sweeps can share one progress counter.
 pub fn run_sweep<R, F>(
     cases: &[SweepCase],
     dir: Option<&Path>,
@@ -104,7 +105,7 @@ where
     R: Serialize + DeserializeOwned + Send,
     F: Fn(&SweepCase, &Progress) -> Result<R, StudyError> + Sync,
 {
-    progress.set_total(cases.len() as u64);
+    progress.set_total(progress.total() + cases.len() as u64);
     cases
         .par_iter()
         .map(|case| {
