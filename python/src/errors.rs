@@ -78,18 +78,8 @@ pub trait IntoPyErr {
 
 impl IntoPyErr for windtrain::core::ConfigError {
     fn into_py_err(self) -> PyErr {
-        use windtrain::core::ConfigError as E;
-        let field = match &self {
-            E::OutOfRange { field, .. } | E::UnknownField { field, .. } => Some(field.clone()),
-            E::Inconsistent { fields, .. } => Some(fields.clone()),
-            E::Parse { .. } | E::Io { .. } => None,
-        };
-        if let E::Io { .. } = &self {
-            // A configuration file that cannot be read is still bad input, but Python users
-            // expect to catch it as an OSError too; keep ConfigError (the documented type).
-            return config_error(None, self.to_string());
-        }
-        config_error(field.as_deref(), self.to_string())
+        // A configuration file that cannot be read is bad input too: ConfigError, field None.
+        config_error(field_of(&self).as_deref(), self.to_string())
     }
 }
 
@@ -141,5 +131,32 @@ pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
         Ok(r) => r,
         Err(payload) => Err(panic_error(payload.as_ref())),
+    }
+}
+
+impl IntoPyErr for windtrain::study::StudyError {
+    fn into_py_err(self) -> PyErr {
+        use windtrain::study::StudyError as E;
+        match self {
+            E::Config(c) => {
+                // Keep the study's prefix ("invalid scenario: ...") in the message, field intact.
+                let field = field_of(&c);
+                config_error(field.as_deref(), E::Config(c).to_string())
+            }
+            E::Cancelled(c) => c.into_py_err(),
+            E::Io { .. } => pyo3::exceptions::PyOSError::new_err(self.to_string()),
+            E::Data(_) | E::Resume { .. } => config_error(None, self.to_string()),
+            other => SimulationError::new_err(other.to_string()),
+        }
+    }
+}
+
+/// The dotted field path a configuration error is about, if any.
+pub fn field_of(e: &windtrain::core::ConfigError) -> Option<String> {
+    use windtrain::core::ConfigError as E;
+    match e {
+        E::OutOfRange { field, .. } | E::UnknownField { field, .. } => Some(field.clone()),
+        E::Inconsistent { fields, .. } => Some(fields.clone()),
+        E::Parse { .. } | E::Io { .. } => None,
     }
 }

@@ -8,9 +8,13 @@
 // pyo3's macros expand to code that trips these lints.
 #![allow(unsafe_code)]
 
+mod analysis;
 mod config;
+mod convert;
 mod errors;
+mod pipeline;
 mod runner;
+mod wind;
 
 use pyo3::prelude::*;
 
@@ -25,6 +29,9 @@ fn _windtrain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<PyScenario>()?;
     m.add_function(wrap_pyfunction!(default_scenario, m)?)?;
+    analysis::register(m)?;
+    pipeline::register(m)?;
+    wind::register(m)?;
     m.add_function(wrap_pyfunction!(_debug_spin, m)?)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
     Ok(())

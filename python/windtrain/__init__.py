@@ -2,10 +2,10 @@
 
 Rust core, numpy in and out. SI units everywhere (m, s, rad, N, N m) unless a name says otherwise.
 
-Configuration classes (``Scenario``, ...) hold the paper's defaults; construct them with keyword
-arguments (``Scenario(simulation={"seed": 3})``), from a dict (``from_dict``) or a TOML file
-(``from_toml``), and turn them back into a dict (``to_dict``) or TOML (``to_toml``). Every object
-pickles, so a Dask or Ray user can map a scenario over a cluster.
+Configuration classes (``Scenario``, ``WindConfig``, ...) hold the paper's defaults; construct
+them with keyword arguments (``Scenario(simulation={"seed": 3})``), from a dict (``from_dict``) or
+a TOML file (``from_toml``), and turn them back into a dict (``to_dict``) or TOML (``to_toml``).
+Every object pickles, so a Dask or Ray user can map a scenario over a cluster.
 
 Long calls release the GIL, take ``n_threads=`` (a rayon pool for that call; default: the
 environment's ``RAYON_NUM_THREADS`` or ``OMP_NUM_THREADS``, else every core), show a tqdm bar with
@@ -13,23 +13,54 @@ environment's ``RAYON_NUM_THREADS`` or ``OMP_NUM_THREADS``, else every core), sh
 
 Errors: ``ConfigError`` (a ``ValueError``; ``.field`` names the dotted field path) for bad input,
 ``SimulationError`` for a run that failed (e.g. went unstable), ``CancelledError`` for a cancelled
-call; all but ``ConfigError`` derive from ``WindtrainError``.
+call; all but ``ConfigError`` derive from ``WindtrainError``. File-system failures are ``OSError``.
 """
 
+from windtrain._api import aero_stage, gear_stage, run_scenario, sweep
 from windtrain._windtrain import (
     CancelledError,
     ConfigError,
     Scenario,
     SimulationError,
+    WindConfig,
+    WindField,
     WindtrainError,
     __version__,
+    contribution_rates,
     default_scenario,
+    generate_wind,
+    integrated_shares,
+    load_sharing,
+    rate_of_change,
+    window_stats,
 )
+from windtrain.results import AeroSeries, GearSeries, RunResult, SweepResult
 
 __all__ = [
     "__version__",
-    "default_scenario",
+    # configuration
     "Scenario",
+    "WindConfig",
+    "default_scenario",
+    # stages
+    "generate_wind",
+    "WindField",
+    # study
+    "run_scenario",
+    "aero_stage",
+    "gear_stage",
+    "sweep",
+    "RunResult",
+    "AeroSeries",
+    "GearSeries",
+    "SweepResult",
+    # analyses (eqs. 39-41)
+    "load_sharing",
+    "window_stats",
+    "contribution_rates",
+    "integrated_shares",
+    "rate_of_change",
+    # errors
     "WindtrainError",
     "ConfigError",
     "SimulationError",

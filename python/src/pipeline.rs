@@ -1,0 +1,257 @@
+//! The whole study from Python: one scenario end to end, its two halves, and sweeps.
+//!
+//! Results cross into Python as plain dicts of numpy arrays (moved out of Rust); the Python layer
+//! (`windtrain/results.py`) wraps them in documented, picklable classes with `to_dataframe()` and
+//! `to_xarray()`.
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use windtrain::study::pipeline::{AeroSeries, GearSeries, RunResult};
+use windtrain::study::sweep::{SweepCase, cartesian, run_sweep};
+use windtrain::study::{GlobalLoadSharing, Scenario, StudyError, SweepAxis};
+
+use crate::PyScenario;
+use crate::convert::{arr1, arr2, left_right, vec_item};
+use crate::errors::{PyResultExt, config_error};
+use crate::runner;
+
+/// Rotor loads as a dict of arrays.
+pub fn aero_dict<'py>(py: Python<'py>, a: AeroSeries) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("time_s", arr1(py, a.time_s))?;
+    d.set_item("azimuth_rad", arr1(py, a.azimuth_rad))?;
+    d.set_item("hub_torque_n_m", arr1(py, a.hub_torque_n_m))?;
+    d.set_item("blade_torque_n_m", arr2(py, a.blade_torque_n_m)?)?;
+    d.set_item("thrust_n", arr1(py, a.thrust_n))?;
+    d.set_item("power_w", arr1(py, a.power_w))?;
+    d.set_item("hub_mean_speed_m_s", a.hub_mean_speed_m_s)?;
+    Ok(d)
+}
+
+/// Gear outputs as a dict of arrays; left/right series are (2, n_planets, nt), side 0 = left.
+pub fn gear_dict<'py>(py: Python<'py>, g: GearSeries) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("time_s", arr1(py, g.time_s))?;
+    let GearSeries {
+        sun_planet_force_n: fsp,
+        ring_planet_force_n: frp,
+        sl_sun_planet: slsp,
+        sl_ring_planet: slrp,
+        displacements,
+        step_s,
+        ..
+    } = g;
+    d.set_item("sun_planet_force_n", left_right(py, fsp.left, fsp.right)?)?;
+    d.set_item("ring_planet_force_n", left_right(py, frp.left, frp.right)?)?;
+    d.set_item("sl_sun_planet", left_right(py, slsp.left, slsp.right)?)?;
+    d.set_item("sl_ring_planet", left_right(py, slrp.left, slrp.right)?)?;
+    let disp = PyDict::new(py);
+    let units = PyDict::new(py);
+    for c in displacements {
+        units.set_item(&c.name, &c.unit)?;
+        disp.set_item(c.name, arr1(py, c.values))?;
+    }
+    d.set_item("displacements", disp)?;
+    d.set_item("displacement_units", units)?;
+    d.set_item("step_s", step_s)?;
+    Ok(d)
+}
+
+/// A whole run as a dict.
+fn run_dict(py: Python<'_>, r: RunResult) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    let RunResult {
+        scenario,
+        aero,
+        gear,
+        load_sharing,
+        timing_s,
+        ..
+    } = r;
+    d.set_item("scenario", PyScenario { inner: scenario })?;
+    d.set_item("aero", aero_dict(py, aero)?)?;
+    d.set_item("gear", gear_dict(py, gear)?)?;
+    d.set_item(
+        "load_sharing",
+        pythonize::pythonize(py, &load_sharing).py_err()?,
+    )?;
+    d.set_item("timing_s", pythonize::pythonize(py, &timing_s).py_err()?)?;
+    Ok(d)
+}
+
+/// Rotor loads from a mapping with the keys of [`aero_dict`] (an `AeroSeries` or a dict).
+fn aero_from(obj: &Bound<'_, PyAny>) -> PyResult<AeroSeries> {
+    let what = "aero";
+    let blade: Vec<Vec<f64>> = {
+        let item = obj.get_item("blade_torque_n_m")?;
+        let a: numpy::PyArrayLike2<'_, f64, numpy::AllowTypeChange> = item.extract()?;
+        a.as_array()
+            .rows()
+            .into_iter()
+            .map(|r| r.to_vec())
+            .collect()
+    };
+    Ok(AeroSeries {
+        time_s: vec_item(obj, "time_s", what)?,
+        azimuth_rad: vec_item(obj, "azimuth_rad", what)?,
+        hub_torque_n_m: vec_item(obj, "hub_torque_n_m", what)?,
+        blade_torque_n_m: blade,
+        thrust_n: vec_item(obj, "thrust_n", what)?,
+        power_w: vec_item(obj, "power_w", what)?,
+        hub_mean_speed_m_s: obj.get_item("hub_mean_speed_m_s")?.extract()?,
+    })
+}
+
+/// Run one scenario end to end (wind -> rotor -> gear -> load sharing); a dict of arrays.
+#[pyfunction]
+#[pyo3(signature = (scenario = None, *, n_threads = None, progress = false))]
+pub fn run_scenario<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    n_threads: Option<i64>,
+    progress: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = PyScenario::extract_arg(scenario, "scenario")?;
+    let threads = runner::threads_arg(n_threads)?;
+    let r = runner::run(py, "run", threads, progress, |p| {
+        windtrain::study::run_scenario(&s, p)
+    })?
+    .py_err()?;
+    run_dict(py, r)
+}
+
+/// The wind and rotor stages of a scenario: its hub-torque history as a dict of arrays.
+#[pyfunction]
+#[pyo3(signature = (scenario = None, *, n_threads = None, progress = false))]
+pub fn aero_stage<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    n_threads: Option<i64>,
+    progress: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = PyScenario::extract_arg(scenario, "scenario")?;
+    let threads = runner::threads_arg(n_threads)?;
+    let (a, _timing) = runner::run(py, "wind+rotor", threads, progress, |p| {
+        windtrain::study::aero_stage(&s, p)
+    })?
+    .py_err()?;
+    aero_dict(py, a)
+}
+
+/// The gear stage of a scenario driven by the rotor loads `aero` (from `aero_stage`).
+#[pyfunction]
+#[pyo3(signature = (scenario, aero, *, n_threads = None, progress = false))]
+pub fn gear_stage<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    aero: &Bound<'py, PyAny>,
+    n_threads: Option<i64>,
+    progress: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = PyScenario::extract_arg(scenario, "scenario")?;
+    let a = aero_from(aero)?;
+    let threads = runner::threads_arg(n_threads)?;
+    let g = runner::run(py, "gear", threads, progress, |p| {
+        windtrain::study::gear_stage(&s, &a, p)
+    })?
+    .py_err()?;
+    let d = gear_dict(py, g)?;
+    Ok(d)
+}
+
+/// Global load sharing of one scenario driven by given rotor loads (a sweep case).
+fn case_load_sharing(
+    s: &Scenario,
+    aero: Option<&AeroSeries>,
+    p: &windtrain::core::Progress,
+) -> Result<GlobalLoadSharing, StudyError> {
+    match aero {
+        Some(a) => {
+            let g = windtrain::study::gear_stage(s, a, &windtrain::core::Progress::new())?;
+            p.check()?;
+            GlobalLoadSharing::from_series(&g, s.simulation.transient_s)
+        }
+        None => {
+            Ok(windtrain::study::run_scenario(s, &windtrain::core::Progress::new())?.load_sharing)
+        }
+    }
+}
+
+/// Sweep a scenario over the Cartesian product of `axes` (`{"dotted.path": [values...]}`, first
+/// axis slowest) in parallel; each case's global load sharing. When every swept parameter is
+/// under `gear.`, the wind and rotor stages run once and their hub torque drives every case (the
+/// paper's Figs. 12-15).
+#[pyfunction]
+#[pyo3(signature = (scenario, axes, *, n_threads = None, progress = false))]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+    axes: &Bound<'py, PyDict>,
+    n_threads: Option<i64>,
+    progress: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let base = PyScenario::extract_arg(scenario, "scenario")?;
+    let mut axis_list = Vec::new();
+    for (k, v) in axes.iter() {
+        let parameter: String = k
+            .extract()
+            .map_err(|_| config_error(Some("axes"), "axes keys must be dotted parameter paths"))?;
+        let values: numpy::PyArrayLike1<'_, f64, numpy::AllowTypeChange> =
+            v.extract().map_err(|e| {
+                config_error(
+                    Some(&format!("axes.{parameter}")),
+                    format!("axes[{parameter:?}] must be a 1-D sequence of numbers: {e}"),
+                )
+            })?;
+        axis_list.push(SweepAxis {
+            parameter,
+            values: values.as_array().to_vec(),
+        });
+    }
+    // Validate the axes exactly as a scenario file's [[study.sweep]] would be.
+    let mut checked = base.clone();
+    checked.study.sweep = axis_list.clone();
+    windtrain::core::Validate::validate(&checked).py_err()?;
+    let cases: Vec<SweepCase> = cartesian(&axis_list);
+    let scenarios: Vec<Scenario> = cases
+        .iter()
+        .map(|c| base.with_values(&c.values))
+        .collect::<Result<_, _>>()
+        .py_err()?;
+    let gear_only = axis_list.iter().all(|a| a.parameter.starts_with("gear."));
+    let threads = runner::threads_arg(n_threads)?;
+    let results = runner::run(py, "sweep", threads, progress, |p| {
+        let aero = if gear_only {
+            Some(windtrain::study::aero_stage(&base, &windtrain::core::Progress::new())?.0)
+        } else {
+            None
+        };
+        run_sweep(&cases, None, false, p, |case, p| {
+            case_load_sharing(&scenarios[case.index], aero.as_ref(), p)
+        })
+    })?
+    .py_err()?;
+    let d = PyDict::new(py);
+    let names: Vec<String> = axis_list.iter().map(|a| a.parameter.clone()).collect();
+    let axes_out = PyDict::new(py);
+    for a in axis_list {
+        axes_out.set_item(&a.parameter, arr1(py, a.values))?;
+    }
+    d.set_item("parameters", names)?;
+    d.set_item("axes", axes_out)?;
+    d.set_item(
+        "cases",
+        cases.iter().map(|c| c.values.clone()).collect::<Vec<_>>(),
+    )?;
+    d.set_item("load_sharing", pythonize::pythonize(py, &results).py_err()?)?;
+    Ok(d)
+}
+
+/// Add this module's functions.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(aero_stage, m)?)?;
+    m.add_function(wrap_pyfunction!(gear_stage, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,255 @@
+//! The wind stage from Python: `WindConfig`, `generate_wind` and the `WindField` it returns.
+//!
+//! Arrays follow openfast-io's `TurbSimFile`: velocities as (3, nt, ny, nz) with components
+//! (u, v, w), then time, lateral y, height z. `WindField.fluctuations` is a read-only float32 view
+//! of the Rust buffer (no copy; the array keeps the field alive).
+
+use numpy::ndarray::{Array4, ArrayView4};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray4, PyArrayLikeDyn, PyArrayMethods,
+};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use windtrain::wind::{Inflow, WindConfig, WindError, WindField};
+
+use crate::config_class;
+use crate::convert::to_py;
+use crate::errors::{IntoPyErr, PyResultExt, SimulationError, config_error};
+use crate::runner;
+
+config_class!(PyWindConfig, "WindConfig", windtrain::wind::WindConfig);
+
+impl IntoPyErr for WindError {
+    fn into_py_err(self) -> PyErr {
+        match self {
+            WindError::Config(c) => {
+                let field = crate::errors::field_of(&c);
+                crate::errors::config_error(field.as_deref(), WindError::Config(c).to_string())
+            }
+            WindError::Cancelled(c) => c.into_py_err(),
+            WindError::Io { .. } => pyo3::exceptions::PyOSError::new_err(self.to_string()),
+            WindError::TooLarge { .. } => config_error(Some("memory_limit_mib"), self.to_string()),
+            WindError::Format { .. } => config_error(None, self.to_string()),
+            other => SimulationError::new_err(other.to_string()),
+        }
+    }
+}
+
+/// A generated turbulent wind field on the rotor-plane grid, with the analytic mean flow.
+#[pyclass(module = "windtrain._windtrain", name = "WindField", frozen)]
+pub struct PyWindField {
+    /// The Rust field.
+    pub inner: WindField,
+}
+
+#[pymethods]
+impl PyWindField {
+    /// The configuration the field was generated from.
+    #[getter]
+    fn config(&self) -> PyWindConfig {
+        PyWindConfig {
+            inner: self.inner.config().clone(),
+        }
+    }
+
+    /// Shape (3, nt, ny, nz) of the velocity arrays.
+    #[getter]
+    fn shape(&self) -> (usize, usize, usize, usize) {
+        let [c, nt, ny, nz] = self.inner.shape();
+        (c, nt.max(1), ny, nz)
+    }
+
+    /// Lateral grid coordinates y, m (TurbSim's convention: positive to the left looking downwind).
+    #[getter]
+    fn y<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.inner.y_m().to_vec().into_pyarray(py)
+    }
+
+    /// Grid heights z above the ground, m.
+    #[getter]
+    fn z<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.inner.z_m().to_vec().into_pyarray(py)
+    }
+
+    /// Sample times t, s (one sample at 0 when turbulence is off).
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let nt = self.inner.grid().nt.max(1);
+        let dt = self.inner.dt_s();
+        (0..nt)
+            .map(|k| k as f64 * dt)
+            .collect::<Vec<f64>>()
+            .into_pyarray(py)
+    }
+
+    /// Time step, s.
+    #[getter]
+    fn dt_s(&self) -> f64 {
+        self.inner.dt_s()
+    }
+
+    /// Mean wind speed at hub height, m/s.
+    #[getter]
+    fn hub_mean_speed_m_s(&self) -> f64 {
+        self.inner.hub_mean_speed_m_s()
+    }
+
+    /// Turbulent fluctuations u', v', w', m/s, float32 (3, nt, ny, nz): a read-only view of the
+    /// Rust buffer (no copy). Zero-size along nt when turbulence is off.
+    #[getter]
+    fn fluctuations<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyArray4<f32>>> {
+        let f = &slf.get().inner;
+        let [c, nt, ny, nz] = f.shape();
+        let data = f.fluctuations();
+        let nt = if data.is_empty() { 0 } else { nt };
+        let view = ArrayView4::from_shape((c, nt, ny, nz), data)
+            .map_err(|e| SimulationError::new_err(format!("field layout: {e}")))?;
+        // SAFETY: the buffer belongs to the frozen `WindField` object, which is never mutated
+        // (frozen pyclass, no `&mut` access) and is kept alive as the array's base object.
+        let arr = unsafe { PyArray4::borrow_from_array(&view, slf.clone().into_any()) };
+        // A shared buffer must not be written through numpy.
+        let kw = PyDict::new(slf.py());
+        kw.set_item("write", false)?;
+        arr.call_method("setflags", (), Some(&kw))?;
+        Ok(arr)
+    }
+
+    /// Total velocity at the grid nodes, m/s, float32 (3, nt, ny, nz): fluctuations plus the
+    /// sheared mean, plus the tower shadow if `tower_shadow` (a new array).
+    #[pyo3(signature = (*, tower_shadow = false))]
+    fn velocity_grid<'py>(
+        &self,
+        py: Python<'py>,
+        tower_shadow: bool,
+    ) -> PyResult<Bound<'py, PyArray4<f32>>> {
+        let (data, nt) = py.detach(|| self.inner.node_totals(tower_shadow));
+        let [c, _, ny, nz] = self.inner.shape();
+        let a = Array4::from_shape_vec((c, nt, ny, nz), data)
+            .map_err(|e| SimulationError::new_err(format!("field layout: {e}")))?;
+        Ok(a.into_pyarray(py))
+    }
+
+    /// Total velocity at the grid nodes without tower shadow, (3, nt, ny, nz), m/s, like
+    /// openfast-io's `TurbSimFile["u"]` (a new array each access).
+    #[getter]
+    fn u<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray4<f32>>> {
+        self.velocity_grid(py, false)
+    }
+
+    /// Velocity [u, v, w] in m/s at points (y_m, z_m, t_s) (broadcast together), including shear
+    /// and tower shadow as configured; shape `broadcast_shape + (3,)`.
+    fn velocity<'py>(
+        &self,
+        py: Python<'py>,
+        y_m: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        z_m: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        t_s: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let np = py.import("numpy")?;
+        let b = np.call_method1(
+            "broadcast_arrays",
+            (y_m.as_untyped(), z_m.as_untyped(), t_s.as_untyped()),
+        )?;
+        let shape: Vec<usize> = b.get_item(0)?.getattr("shape")?.extract()?;
+        let flat = |i: usize| -> PyResult<Vec<f64>> {
+            let a = np.call_method1("ravel", (b.get_item(i)?,))?;
+            let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = a.extract()?;
+            Ok(a.as_array().iter().copied().collect())
+        };
+        let (ys, zs, ts) = (flat(0)?, flat(1)?, flat(2)?);
+        let field = &self.inner;
+        let out: Vec<f64> = py.detach(|| {
+            ys.iter()
+                .zip(&zs)
+                .zip(&ts)
+                .flat_map(|((y, z), t)| field.velocity(*y, *z, *t))
+                .collect()
+        });
+        let n = ys.len();
+        let arr: Bound<'py, PyArray2<f64>> = numpy::ndarray::Array2::from_shape_vec((n, 3), out)
+            .map_err(|e| SimulationError::new_err(e.to_string()))?
+            .into_pyarray(py);
+        let mut full = shape;
+        full.push(3);
+        Ok(arr.reshape(full)?.into_any())
+    }
+
+    /// Achieved statistics of the total velocity at the hub (mean, std, <u'w'>, TI), a dict.
+    fn hub_statistics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.inner.hub_statistics())
+    }
+
+    /// What the synthesis did (path, timings, memory, target statistics), a dict.
+    #[getter]
+    fn report<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, self.inner.report())
+    }
+
+    /// An xarray Dataset with u, v, w on (time, y, z) and `units` attributes (needs xarray).
+    fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py()
+            .import("windtrain._xarray")?
+            .call_method1("wind_to_xarray", (slf,))
+    }
+
+    fn __repr__(&self) -> String {
+        let [_, nt, ny, nz] = self.inner.shape();
+        format!(
+            "WindField(nt={nt}, ny={ny}, nz={nz}, dt_s={}, hub_mean_speed_m_s={}, seed={})",
+            self.inner.dt_s(),
+            self.inner.hub_mean_speed_m_s(),
+            self.inner.config().seed
+        )
+    }
+
+    /// Pickles as its configuration: unpickling regenerates the field, which is bit-identical
+    /// for the same configuration and seed (on any thread count).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
+        let py = slf.py();
+        let st = crate::config::state(slf.get().inner.config())?;
+        Ok((
+            slf.get_type().getattr("_from_state")?,
+            (pyo3::types::PyBytes::new(py, &st),),
+        ))
+    }
+
+    /// Rebuild from pickle state (the configuration as JSON bytes) by regenerating.
+    #[staticmethod]
+    fn _from_state(py: Python<'_>, state: &[u8]) -> PyResult<Self> {
+        let cfg: WindConfig = crate::config::from_state(state)?;
+        let f = runner::run(py, "wind", None, false, |p| {
+            windtrain::wind::generate(&cfg, p)
+        })?
+        .py_err()?;
+        Ok(PyWindField { inner: f })
+    }
+}
+
+/// Generate a turbulent wind field (paper eqs. 23-36) from `config` (a `WindConfig`, a dict of
+/// overrides, or None for the paper's defaults).
+#[pyfunction]
+#[pyo3(signature = (config = None, *, n_threads = None, progress = false))]
+pub fn generate_wind(
+    py: Python<'_>,
+    config: Option<&Bound<'_, PyAny>>,
+    n_threads: Option<i64>,
+    progress: bool,
+) -> PyResult<PyWindField> {
+    let cfg = PyWindConfig::extract_arg(config, "config")?;
+    let threads = runner::threads_arg(n_threads)?;
+    let f = runner::run(py, "wind", threads, progress, |p| {
+        windtrain::wind::generate(&cfg, p)
+    })?
+    .py_err()?;
+    Ok(PyWindField { inner: f })
+}
+
+/// Add this module's classes and functions.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyWindConfig>()?;
+    m.add_class::<PyWindField>()?;
+    m.add_function(wrap_pyfunction!(generate_wind, m)?)?;
+    Ok(())
+}

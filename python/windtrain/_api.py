@@ -1,0 +1,76 @@
+"""Typed Python wrappers around the native pipeline functions (results as documented classes)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy.typing as npt
+
+from windtrain import _windtrain as _native
+from windtrain._windtrain import Scenario
+from windtrain.results import AeroSeries, GearSeries, RunResult, SweepResult
+
+ScenarioLike = Scenario | Mapping[str, Any] | None
+
+
+def _scn(scenario: ScenarioLike) -> Scenario | dict[str, Any] | None:
+    if scenario is None or isinstance(scenario, Scenario):
+        return scenario
+    return dict(scenario)
+
+
+def run_scenario(
+    scenario: ScenarioLike = None, *, n_threads: int | None = None, progress: bool = False
+) -> RunResult:
+    """Run one scenario end to end: wind field -> BEM rotor -> gear dynamics -> load sharing.
+
+    ``scenario`` is a :class:`Scenario`, a dict of overrides of the paper's defaults, or ``None``
+    (the paper's defaults). The same scenario and seed give the same numbers as
+    ``windtrain run`` on the command line, bit for bit, on any ``n_threads``.
+    Releases the GIL; ``progress=True`` shows a tqdm bar; Ctrl-C raises ``KeyboardInterrupt``.
+    """
+    return RunResult._from_native(
+        _native.run_scenario(_scn(scenario), n_threads=n_threads, progress=progress)
+    )
+
+
+def aero_stage(
+    scenario: ScenarioLike = None, *, n_threads: int | None = None, progress: bool = False
+) -> AeroSeries:
+    """The wind and rotor stages of ``scenario``: the hub-torque history driving the gearbox."""
+    return AeroSeries._from_native(
+        _native.aero_stage(_scn(scenario), n_threads=n_threads, progress=progress)
+    )
+
+
+def gear_stage(
+    scenario: ScenarioLike,
+    aero: AeroSeries | Mapping[str, Any],
+    *,
+    n_threads: int | None = None,
+    progress: bool = False,
+) -> GearSeries:
+    """The gear stage of ``scenario`` driven by rotor loads ``aero`` (from :func:`aero_stage`),
+    so one torque history can drive many gearboxes."""
+    return GearSeries._from_native(
+        _native.gear_stage(_scn(scenario), aero, n_threads=n_threads, progress=progress)
+    )
+
+
+def sweep(
+    scenario: ScenarioLike,
+    axes: Mapping[str, npt.ArrayLike],
+    *,
+    n_threads: int | None = None,
+    progress: bool = False,
+) -> SweepResult:
+    """Global load sharing over the Cartesian product of ``axes`` (``{"dotted.path": values}``,
+    first axis slowest), cases in parallel on ``n_threads``.
+
+    When every swept parameter is under ``gear.``, the wind and rotor stages run once and their
+    torque drives every case (the paper's Figs. 12-15). Ctrl-C stops before the next case.
+    """
+    return SweepResult._from_native(
+        _native.sweep(_scn(scenario), dict(axes), n_threads=n_threads, progress=progress)
+    )
