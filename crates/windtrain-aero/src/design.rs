@@ -55,7 +55,7 @@ pub fn design_point(p: &Polar) -> (f64, f64) {
 }
 
 /// A blade designed for tip-speed ratio `tsr_design` (Glauert optimum with wake rotation and
-/// Prandtl tip loss), chord limited to [`chord_min_m`, `chord_cap_m`], `n` elements clustered
+/// Prandtl tip loss if `prandtl`), chord limited to [`chord_min_m`, `chord_cap_m`], `n` elements clustered
 /// towards the tip (`r = r_hub + (R - r_hub) sin(pi/2 (i + 1/2)/n)`). `polar_of(r/R)` picks the
 /// polar index.
 #[allow(clippy::too_many_arguments)]
@@ -67,6 +67,7 @@ pub fn optimum_blade(
     n: usize,
     chord_cap_m: f64,
     chord_min_m: f64,
+    prandtl: bool,
     polars: Vec<Polar>,
     polar_of: impl Fn(f64) -> usize,
 ) -> Blade {
@@ -86,7 +87,11 @@ pub fn optimum_blade(
         let lr = tsr_design * r / tip_radius_m;
         let phi = 2.0 / 3.0 * (1.0 / lr).atan();
         let fx = b / 2.0 * (tip_radius_m - r) / (r * phi.sin());
-        let f = 2.0 / PI * (-fx).exp().acos();
+        let f = if prandtl {
+            2.0 / PI * (-fx).exp().acos()
+        } else {
+            1.0
+        };
         let c = 8.0 * PI * r * f * phi.sin() * (phi.cos() - lr * phi.sin())
             / (b * cl_d * (phi.sin() + lr * phi.cos()));
         blade.r_m.push(r);
@@ -113,6 +118,7 @@ impl Turbine {
             PAPER_ELEMENTS,
             PAPER_CHORD_CAP_M,
             PAPER_CHORD_MIN_M,
+            true,
             paper_polars()?,
             |x| {
                 if x < 0.4 {
