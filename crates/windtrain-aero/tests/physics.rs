@@ -44,7 +44,7 @@ fn thin_polar(cd: f64) -> Polar {
     let mut d = vec![];
     for i in 0..=360 {
         let x = -180.0 + i as f64;
-        let r = (x as f64).to_radians();
+        let r = x.to_radians();
         a.push(x);
         // smooth, single-valued lift (slope 2 pi at zero, maximum at 45 deg): one BEM root
         l.push(PI * (2.0 * r).sin());
