@@ -537,6 +537,8 @@ pub mod section {
             for (k, _) in keys {
                 m.remove(*k);
             }
+            // TOML has no null: an unset option is written as an absent key (read back as None).
+            m.retain(|_, v| !v.is_null());
         }
         tree.serialize(s)
     }
