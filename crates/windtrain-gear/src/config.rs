@@ -221,7 +221,7 @@ impl Validate for GearboxConfig {
             ));
         }
         if self.planet_angles_deg.is_empty() {
-            if (self.sun_teeth + self.ring_teeth) % self.planet_count != 0 {
+            if !(self.sun_teeth + self.ring_teeth).is_multiple_of(self.planet_count) {
                 return Err(ConfigError::inconsistent(
                     &["sun_teeth", "ring_teeth", "planet_count"],
                     format!(

@@ -607,6 +607,17 @@ impl GearModel {
         v
     }
 
+    /// Transmission-error coefficients (A_l, B_l) of one half mesh, e(t) = sum_l A_l cos(l w t) +
+    /// B_l sin(l w t), l = 1, 2, ..., in m (eqs. 21-22 with the planet phasing and stagger applied).
+    pub fn transmission_error_coefficients(
+        &self,
+        mesh: MeshKind,
+        side: Side,
+        planet: usize,
+    ) -> &[(f64, f64)] {
+        &self.meshes[self.layout.mesh_index(mesh, side, planet)].te
+    }
+
     /// Stiffness and damping of one half mesh (N/m, N s/m).
     pub fn mesh_stiffness_damping(&self, mesh: MeshKind, side: Side, planet: usize) -> (f64, f64) {
         let s = &self.meshes[self.layout.mesh_index(mesh, side, planet)].spring;

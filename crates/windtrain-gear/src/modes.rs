@@ -141,6 +141,10 @@ impl GearModel {
             let to_shape =
                 |u: &DVector<f64>| -> Vec<f64> { u.iter().zip(&isq).map(|(x, s)| x * s).collect() };
             if symmetric {
+                // Split the eigenspace by harmonic class; all planet-mode harmonics 2..=N-2 share
+                // one frequency in theory, so their dimensions add up to one multiplicity.
+                let mut parts: Vec<(usize, f64, DVector<f64>)> = Vec::new();
+                let mut dims = vec![0usize; classes.len()];
                 for &kc in &classes {
                     // P = B^T Pi_k B (d x d); its eigenvectors with eigenvalue ~1 span this class.
                     let pb: Vec<Vec<f64>> = b
@@ -151,11 +155,11 @@ impl GearModel {
                         b[r].iter().zip(&pb[c]).map(|(x, y)| x * y).sum()
                     });
                     let pe = SymmetricEigen::new(p);
-                    let dim = pe.eigenvalues.iter().filter(|&&e| e > 0.5).count();
                     for (col, &e) in pe.eigenvalues.iter().enumerate() {
                         if e <= 0.5 {
                             continue;
                         }
+                        dims[kc] += 1;
                         let mut u = DVector::zeros(n);
                         for (r, br) in b.iter().enumerate() {
                             u += *br * pe.eigenvectors[(r, col)];
@@ -164,15 +168,24 @@ impl GearModel {
                         if nu > 0.0 {
                             u /= nu;
                         }
-                        modes.push(Mode {
-                            frequency_hz: freq(lam_c),
-                            class: class_of(kc, np, rigid),
-                            harmonic: kc,
-                            multiplicity: dim,
-                            purity: e.min(1.0),
-                            shape: to_shape(&u),
-                        });
+                        parts.push((kc, e, u));
                     }
+                }
+                for (kc, e, u) in parts {
+                    let class = class_of(kc, np, rigid);
+                    let multiplicity: usize = classes
+                        .iter()
+                        .filter(|&&k2| class_of(k2, np, rigid) == class)
+                        .map(|&k2| dims[k2])
+                        .sum();
+                    modes.push(Mode {
+                        frequency_hz: freq(lam_c),
+                        class,
+                        harmonic: kc,
+                        multiplicity,
+                        purity: e.min(1.0),
+                        shape: to_shape(&u),
+                    });
                 }
             } else {
                 for (r, u) in b.iter().enumerate() {

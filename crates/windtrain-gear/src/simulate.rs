@@ -2,13 +2,15 @@
 //! (paper eq. 17 with the excitations of eqs. 21-22), decimated output and load sharing
 //! (eqs. 39-40).
 //!
-//! The right-hand side is M^-1 (F(t) - sum_j v_j [k_j (v_j.q - e_j(t)) + c_j (v_j.q' - e_j'(t))]
-//! - K_d q - C_d q') over the list of springs and half meshes (at most 8 non-zeros each), never a
-//! dense matrix product. The step comes from the eigenvalues lambda of the damped first-order
-//! system [[0, I], [-M^-1 K, -M^-1 C]]: h_limit = min over lambda of the largest h with
-//! |R(lambda h)| <= 1, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 (support damping C = 0.002 s K puts
-//! eigenvalues far off the imaginary axis, so the undamped frequencies alone would not do). The
-//! automatic step is `step_margin` h_limit rounded down to divide the output interval.
+//! The right-hand side is M^-1 (F(t) minus, over the list of springs and half meshes with at most
+//! 8 non-zeros each, v_j [k_j (v_j.q - e_j(t)) + c_j (v_j.q' - e_j'(t))], minus the diagonal
+//! supports), never a dense matrix product. The step comes from the eigenvalues lambda of the
+//! damped first-order system [[0, I], [-M^-1 K, -M^-1 C]]: h_limit is the smallest over lambda of
+//! the largest h with |R(lambda h)| <= 1, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24 (support damping
+//! C = 0.002 s K puts eigenvalues far off the imaginary axis, so the undamped frequencies alone
+//! would not do). The automatic step is `step_margin` h_limit rounded down to divide the output interval.
+
+#![allow(clippy::needless_range_loop)] // index loops mirror the RK4 formulas
 
 use nalgebra::{DMatrix, Schur};
 use serde::Serialize;
@@ -216,6 +218,10 @@ pub struct GearRun {
     pub step_limit_s: f64,
     /// Number of RK4 steps taken.
     pub step_count: u64,
+    /// State q at the end (m, rad), to continue a run.
+    pub final_displacement: Vec<f64>,
+    /// State q' at the end (m/s, rad/s).
+    pub final_velocity: Vec<f64>,
 }
 
 /// Scratch buffers and the sparse right-hand side.
@@ -299,21 +305,34 @@ pub fn simulate_from(
     progress: &Progress,
     initial: Option<(&[f64], &[f64])>,
 ) -> Result<GearRun, GearError> {
+    run(model, torque, sim, progress, initial, None)
+}
+
+/// The integrator; `unchecked_step` bypasses the stability check (divergence tests only).
+fn run(
+    model: &GearModel,
+    torque: &TorqueSeries,
+    sim: &GearSimConfig,
+    progress: &Progress,
+    initial: Option<(&[f64], &[f64])>,
+    unchecked_step: Option<f64>,
+) -> Result<GearRun, GearError> {
     use windtrain_core::Validate;
     sim.validate()?;
     torque.check()?;
     let n = model.dofs();
     let limit = stability_limit(model)?;
     let dt_out = 1.0 / sim.output_rate_hz;
-    let target = match sim.step_s {
-        Some(h) if h > limit.limit_s => {
+    let target = match (unchecked_step, sim.step_s) {
+        (Some(h), _) => h,
+        (None, Some(h)) if h > limit.limit_s => {
             return Err(GearError::StepAboveLimit {
                 step_s: h,
                 limit_s: limit.limit_s,
             });
         }
-        Some(h) => h,
-        None => sim.step_margin * limit.limit_s,
+        (None, Some(h)) => h,
+        (None, None) => sim.step_margin * limit.limit_s,
     };
     let per_out = ((dt_out / target) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
     let h = dt_out / per_out as f64;
@@ -429,7 +448,7 @@ pub fn simulate_from(
             return Err(GearError::Diverged {
                 time_s: t,
                 step_s: h,
-                suggested_step_s: 0.5 * h,
+                suggested_step_s: (0.5 * h).min(sim.step_margin * limit.limit_s),
                 reason: if qm.is_finite() {
                     format!("displacement {qm:.3e} exceeds 1000 times the static scale")
                 } else {
@@ -467,6 +486,8 @@ pub fn simulate_from(
         step_s: h,
         step_limit_s: limit.limit_s,
         step_count: step,
+        final_displacement: q,
+        final_velocity: v,
     })
 }
 
@@ -479,6 +500,33 @@ mod tests {
         // Imaginary axis: 2 sqrt(2); negative real axis: 2.7853 (reference/gear.md 4.1).
         assert!((rk4_radius(0.0, 1.0) - 2.0 * 2f64.sqrt()).abs() < 1e-9);
         assert!((rk4_radius(-1.0, 0.0) - 2.785).abs() < 1e-3);
+    }
+
+    #[test]
+    fn step_above_limit_is_refused_and_divergence_is_caught() {
+        let m = GearModel::new(&crate::GearboxConfig::default()).unwrap();
+        let lim = stability_limit(&m).unwrap().limit_s;
+        let torque = TorqueSeries::constant(1e6);
+        let sim = GearSimConfig {
+            duration_s: 0.2,
+            transient_s: 0.1,
+            output_rate_hz: 1.0 / (1.2 * lim),
+            step_s: Some(1.2 * lim),
+            ..Default::default()
+        };
+        let e = simulate(&m, &torque, &sim, &Progress::new()).unwrap_err();
+        assert!(matches!(e, GearError::StepAboveLimit { .. }), "{e}");
+        assert!(e.to_string().contains(&format!("{lim:.4e}")), "{e}");
+        // Forced past the limit (bypassing the check), the run must stop with a suggestion.
+        let e = run(&m, &torque, &sim, &Progress::new(), None, Some(1.2 * lim)).unwrap_err();
+        match e {
+            GearError::Diverged {
+                suggested_step_s, ..
+            } => {
+                assert!(suggested_step_s < lim, "{suggested_step_s} {lim}")
+            }
+            other => panic!("expected divergence, got {other}"),
+        }
     }
 
     #[test]
