@@ -7,6 +7,7 @@
 //! - [`bem`]: the steady element solution (Ning's residual in phi, Brent, Prandtl, Buhl);
 //! - [`rotor`]: kinematics, integrated loads, steady operating points;
 //! - [`simulate`]: time marching through an [`windtrain_wind::Inflow`], optional Oye inflow;
+//! - [`table`]: Cp/Ct/Cq tables over TSR x pitch in ROSCO's format;
 //! - [`config`]: [`TurbineConfig`] and [`AeroRunConfig`];
 //! - [`files`]: AeroDyn / OpenFAST / TOML turbine files.
 //!
@@ -25,6 +26,7 @@ pub mod files;
 pub mod polar;
 pub mod rotor;
 pub mod simulate;
+pub mod table;
 pub mod turbine;
 
 pub use bem::{
@@ -37,4 +39,5 @@ pub use error::AeroError;
 pub use polar::Polar;
 pub use rotor::{OperatingPoint, SteadyPoint, steady_point};
 pub use simulate::{AeroTimeSeries, ElementRecord, NoValidPhiEvent, simulate};
+pub use table::{PerformanceTable, linspace, performance_table};
 pub use turbine::Turbine;
