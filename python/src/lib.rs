@@ -12,6 +12,7 @@ mod analysis;
 mod config;
 mod convert;
 mod errors;
+mod paper;
 mod pipeline;
 mod runner;
 mod wind;
@@ -32,6 +33,7 @@ fn _windtrain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     analysis::register(m)?;
     pipeline::register(m)?;
     wind::register(m)?;
+    paper::register(m)?;
     m.add_function(wrap_pyfunction!(_debug_spin, m)?)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
     Ok(())

@@ -58,7 +58,7 @@ pub fn gear_dict<'py>(py: Python<'py>, g: GearSeries) -> PyResult<Bound<'py, PyD
 }
 
 /// A whole run as a dict.
-fn run_dict(py: Python<'_>, r: RunResult) -> PyResult<Bound<'_, PyDict>> {
+pub fn run_dict(py: Python<'_>, r: RunResult) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     let RunResult {
         scenario,
@@ -179,7 +179,7 @@ fn case_load_sharing(
 
 /// Sweep a scenario over the Cartesian product of `axes` (`{"dotted.path": [values...]}`, first
 /// axis slowest) in parallel; each case's global load sharing. When every swept parameter is
-/// under `gear.`, the wind and rotor stages run once and their hub torque drives every case (the
+/// under `gearbox.`, the wind and rotor stages run once and their hub torque drives every case (the
 /// paper's Figs. 12-15).
 #[pyfunction]
 #[pyo3(signature = (scenario, axes, *, n_threads = None, progress = false))]
@@ -218,7 +218,9 @@ pub fn sweep<'py>(
         .map(|c| base.with_values(&c.values))
         .collect::<Result<_, _>>()
         .py_err()?;
-    let gear_only = axis_list.iter().all(|a| a.parameter.starts_with("gear."));
+    let gear_only = axis_list
+        .iter()
+        .all(|a| a.parameter.starts_with("gearbox."));
     let threads = runner::threads_arg(n_threads)?;
     let results = runner::run(py, "sweep", threads, progress, |p| {
         let aero = if gear_only {

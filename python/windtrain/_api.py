@@ -68,7 +68,7 @@ def sweep(
     """Global load sharing over the Cartesian product of ``axes`` (``{"dotted.path": values}``,
     first axis slowest), cases in parallel on ``n_threads``.
 
-    When every swept parameter is under ``gear.``, the wind and rotor stages run once and their
+    When every swept parameter is under ``gearbox.``, the wind and rotor stages run once and their
     torque drives every case (the paper's Figs. 12-15). Ctrl-C stops before the next case.
     """
     return SweepResult._from_native(
