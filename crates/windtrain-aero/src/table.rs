@@ -9,6 +9,9 @@ use rayon::prelude::*;
 use crate::rotor::{OperatingPoint, blank_solution, steady_point_with};
 use crate::{AeroError, StatusCounts, Turbine};
 
+/// One pitch column: `[cp, ct, cq]` per TSR and the status counts.
+type Column = (Vec<[f64; 3]>, StatusCounts);
+
 /// Cp, Ct, Cq over TSR x pitch at one wind speed.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct PerformanceTable {
@@ -53,7 +56,7 @@ pub fn performance_table(
         .blade
         .trapezoid_weights(turbine.hub_radius_m, turbine.tip_radius_m);
     let n = turbine.blade.len();
-    let columns: Vec<Result<(Vec<[f64; 3]>, StatusCounts), AeroError>> = pitch_deg
+    let columns: Vec<Result<Column, AeroError>> = pitch_deg
         .par_iter()
         .map(|&p| {
             let mut phi = vec![f64::NAN; n];
