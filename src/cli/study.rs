@@ -12,9 +12,12 @@ pub struct RunArgs {
     /// Scenario file (TOML or JSON); without it the paper's default scenario runs.
     #[arg(value_name = "SCENARIO")]
     scenario: Option<PathBuf>,
-    /// Output folder for time series and summary.json.
+    /// Output folder for time series (CSV, .out) and summary.json.
     #[arg(long, value_name = "DIR", default_value = "windtrain-run")]
     out: PathBuf,
+    /// With a `study.sweep` in the scenario: keep the cases already in DIR/cases, run the rest.
+    #[arg(long)]
+    resume: bool,
     #[command(flatten)]
     common: Common,
 }
@@ -25,8 +28,29 @@ pub struct PaperArgs {
     /// Output folder for report.html and summary.json.
     #[arg(long, value_name = "DIR", default_value = "windtrain-paper")]
     out: PathBuf,
+    /// The paper's resolution (7 x 7 stiffness grids, 12 s cases, 6 seeds): much slower.
+    #[arg(long)]
+    full: bool,
+    /// Keep the grid and table cases already in DIR, run the rest.
+    #[arg(long)]
+    resume: bool,
     #[command(flatten)]
     common: Common,
+}
+
+fn load_scenario(common: &Common) -> Result<Scenario, CliError> {
+    let mut s: Scenario = common.load()?;
+    if let Some(seed) = common.seed {
+        s.simulation.seed = seed;
+    }
+    Ok(s)
+}
+
+fn failed(e: windtrain_study::StudyError) -> CliError {
+    match e {
+        windtrain_study::StudyError::Config(c) => CliError::input(c),
+        other => CliError::failed(other),
+    }
 }
 
 /// Run `windtrain run`.
@@ -39,17 +63,58 @@ pub fn run(mut a: RunArgs) -> CliResult {
     if a.scenario.is_some() {
         a.common.config = a.scenario.take();
     }
-    let _scenario: Scenario = a.common.load()?;
-    let _ = a.out;
-    Err(CliError::failed(
-        "`windtrain run` is not implemented yet (issue 6)",
-    ))
+    let scenario = load_scenario(&a.common)?;
+    let out = a.out.clone();
+    if !scenario.study.sweep.is_empty() {
+        let rows = a
+            .common
+            .run_with_progress("sweep", |p| {
+                windtrain_study::run_scenario_sweep(&scenario, &out, a.resume, p)
+            })
+            .map_err(failed)?;
+        let failed_n = rows.iter().filter(|r| r.error.is_some()).count();
+        let text = format!(
+            "{} cases ({} failed) written to {}",
+            rows.len(),
+            failed_n,
+            out.join("sweep.csv").display()
+        );
+        return a.common.report(
+            &serde_json::json!({"cases": rows.len(), "failed": failed_n, "out": out}),
+            &text,
+        );
+    }
+    let t0 = std::time::Instant::now();
+    let result = a
+        .common
+        .run_with_progress("run", |p| windtrain_study::run_scenario(&scenario, p))
+        .map_err(failed)?;
+    let files = windtrain_study::write_run(&result, &out).map_err(failed)?;
+    let ls = &result.load_sharing;
+    let summary = windtrain_study::RunSummary::of(&result).map_err(failed)?;
+    let text = format!(
+        "SL_rp^L {:.4}  SL_rp^R {:.4}  SL_sp^L {:.4}  SL_sp^R {:.4}  (window {:.2}..{:.2} s)\n\
+         wall time {:.2} s (wind {:.2} s, aero {:.2} s, gear {:.2} s); {} files in {}",
+        ls.rp_left.global_sl,
+        ls.rp_right.global_sl,
+        ls.sp_left.global_sl,
+        ls.sp_right.global_sl,
+        ls.rp_left.window_start_s,
+        ls.rp_left.window_end_s,
+        t0.elapsed().as_secs_f64(),
+        result.timing_s.wind_s,
+        result.timing_s.aero_s,
+        result.timing_s.gear_s,
+        files.len(),
+        out.display()
+    );
+    a.common.report(&summary, &text)
 }
 
 /// Run `windtrain paper`.
 pub fn paper(a: PaperArgs) -> CliResult {
-    let _scenario: Scenario = a.common.load()?;
-    let _ = a.out;
+    let _scenario = load_scenario(&a.common)?;
+    let _ = (a.out, a.full, a.resume);
     Err(CliError::failed(
         "`windtrain paper` is not implemented yet (issue 6)",
     ))

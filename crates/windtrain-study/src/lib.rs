@@ -8,6 +8,8 @@
 //! - [`loadsharing`]: eqs. 39-40, load sharing from mesh forces and window statistics;
 //! - [`contribution`]: eq. 41, contribution rates (the paper's and a robust definition) and the
 //!   real-time rate of change;
+//! - [`pipeline`]: `run_scenario`, wind -> aero -> gear; [`output`]: what `windtrain run` writes;
+//! - [`analyses`]: the paper's figures and tables, each a function;
 //! - [`sweep`]: the parallel, resumable sweep driver;
 //! - [`plot`] and [`report`]: SVG figures and the self-contained `report.html`.
 
@@ -15,6 +17,7 @@ pub mod analyses;
 pub mod contribution;
 pub mod error;
 pub mod loadsharing;
+pub mod output;
 pub mod pipeline;
 pub mod plot;
 pub mod report;
@@ -23,6 +26,7 @@ pub mod sweep;
 pub mod timeseries;
 
 pub use error::StudyError;
+pub use output::{RunSummary, run_scenario_sweep, write_run};
 pub use pipeline::{
     AeroSeries, GearSeries, GlobalLoadSharing, RunResult, aero_stage, gear_stage, run_scenario,
 };

@@ -1,0 +1,225 @@
+//! What `windtrain run` writes: time series (CSV and OpenFAST-style `.out`) and `summary.json`
+//! holding every number the run produced and the scenario that produced it, so a result can be
+//! reproduced from its own folder (`windtrain run DIR/scenario.toml`).
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use windtrain_core::Progress;
+
+use crate::error::StudyError;
+use crate::loadsharing::{Spread, spread};
+use crate::pipeline::{GlobalLoadSharing, RunResult, StageTiming, run_scenario};
+use crate::scenario::Scenario;
+use crate::sweep::{SweepCase, cartesian, run_sweep};
+use crate::timeseries::{TimeSeries, write_file, write_json};
+
+/// Statistics of one channel over the window after the transient.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelStats {
+    /// Channel name.
+    pub name: String,
+    /// Unit.
+    pub unit: String,
+    /// Mean, standard deviation, min, max over the window.
+    pub stats: Spread,
+}
+
+/// The numbers of one run (no time series), as written to `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Global load-sharing coefficients (eq. 40) with window statistics, dimensionless.
+    pub load_sharing: GlobalLoadSharing,
+    /// Statistics of the hub torque (N m), thrust (N), power (W) and the planet-1 mesh forces
+    /// (N) over the window.
+    pub channels: Vec<ChannelStats>,
+    /// Mean wind speed at hub height, m/s.
+    pub hub_mean_speed_m_s: f64,
+    /// RK4 step of the gear stage, s.
+    pub gear_step_s: f64,
+    /// Wall time per stage, s.
+    pub timing_s: StageTiming,
+}
+
+fn window(t: &[f64], v: &[f64], from_s: f64) -> Vec<f64> {
+    t.iter()
+        .zip(v)
+        .filter(|(t, _)| **t >= from_s)
+        .map(|(_, v)| *v)
+        .collect()
+}
+
+impl RunSummary {
+    /// Summarise a run over its window `t >= simulation.transient_s`.
+    pub fn of(r: &RunResult) -> Result<RunSummary, StudyError> {
+        let t0 = r.scenario.simulation.transient_s;
+        let mut channels = Vec::new();
+        let a = &r.aero;
+        for (name, unit, v) in [
+            ("HubTorque", "N m", &a.hub_torque_n_m),
+            ("Thrust", "N", &a.thrust_n),
+            ("Power", "W", &a.power_w),
+        ] {
+            channels.push(ChannelStats {
+                name: name.into(),
+                unit: unit.into(),
+                stats: spread(&window(&a.time_s, v, t0)),
+            });
+        }
+        let g = r.gear_table()?;
+        for c in &g.channels {
+            if c.name.starts_with('F') || c.name.contains("axial") || c.name.contains("torsional") {
+                channels.push(ChannelStats {
+                    name: c.name.clone(),
+                    unit: c.unit.clone(),
+                    stats: spread(&window(&g.time_s, &c.values, t0)),
+                });
+            }
+        }
+        Ok(RunSummary {
+            load_sharing: r.load_sharing,
+            channels,
+            hub_mean_speed_m_s: a.hub_mean_speed_m_s,
+            gear_step_s: r.gear.step_s,
+            timing_s: r.timing_s,
+        })
+    }
+}
+
+/// Write a run's outputs to `dir`; returns the files written.
+///
+/// - `rotor.csv`: time, azimuth, hub and blade torques, thrust, power (rotor time step);
+/// - `gear.csv`: mesh forces, sl_i(t), displacements (output rate);
+/// - `windtrain.out`: OpenFAST-style table of the hub torque (interpolated to the gear's time
+///   column) and every gear channel;
+/// - `scenario.toml`: the scenario, to rerun the case;
+/// - `summary.json`: the scenario, the global load sharing and the channel statistics, units in
+///   the key names.
+pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, StudyError> {
+    std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+    let mut files = Vec::new();
+    let aero = r.aero_table()?;
+    let p = dir.join("rotor.csv");
+    aero.write_csv(&p)?;
+    files.push(p);
+    let gear = r.gear_table()?;
+    let p = dir.join("gear.csv");
+    gear.write_csv(&p)?;
+    files.push(p);
+    let mut out = TimeSeries::new(gear.time_s.clone());
+    let hub = aero.resampled(&gear.time_s);
+    // (The azimuth wraps at 2 pi, so it is not interpolated: it stays in rotor.csv.)
+    for name in ["HubTorque", "Thrust"] {
+        if let Some(c) = hub.channel(name) {
+            out.push(name, &c.unit, c.values.clone())?;
+        }
+    }
+    for c in gear.channels {
+        out.push(&c.name, &c.unit, c.values)?;
+    }
+    let p = dir.join("windtrain.out");
+    out.write_openfast_out(
+        &p,
+        &format!(
+            "windtrain run: {} s, seed {}, hub wind {} m/s",
+            r.scenario.simulation.duration_s, r.scenario.simulation.seed, r.aero.hub_mean_speed_m_s
+        ),
+    )?;
+    files.push(p);
+    let p = dir.join("scenario.toml");
+    let text = windtrain_core::to_string(&r.scenario, windtrain_core::ConfigFormat::Toml)?;
+    write_file(&p, text.as_bytes())?;
+    files.push(p);
+    let summary = serde_json::json!({
+        "windtrain_version": env!("CARGO_PKG_VERSION"),
+        "scenario": r.scenario,
+        "summary": RunSummary::of(r)?,
+        "units": {
+            "load_sharing": "dimensionless",
+            "channels": "each entry names its unit",
+            "timing_s": "s",
+        },
+        "files": files.iter().map(|f| f.file_name().map(|n| n.to_string_lossy().to_string())).collect::<Vec<_>>(),
+    });
+    let p = dir.join("summary.json");
+    write_json(&p, &summary)?;
+    files.push(p);
+    Ok(files)
+}
+
+/// One case of a scenario sweep (`study.sweep`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepRow {
+    /// The case's parameter values.
+    pub values: Vec<(String, f64)>,
+    /// The run's summary, or None if it failed.
+    pub summary: Option<RunSummary>,
+    /// The failure, if any.
+    pub error: Option<String>,
+}
+
+/// Run the Cartesian product of `study.sweep` (one case per combination), writing each case to
+/// `dir/cases/` as it completes, a table `dir/sweep.csv` and `dir/summary.json` at the end.
+pub fn run_scenario_sweep(
+    scenario: &Scenario,
+    dir: &Path,
+    resume: bool,
+    progress: &Progress,
+) -> Result<Vec<SweepRow>, StudyError> {
+    windtrain_core::Validate::validate(scenario)?;
+    let cases: Vec<SweepCase> = cartesian(&scenario.study.sweep);
+    let rows = run_sweep(&cases, Some(dir), resume, progress, |case, _| {
+        let s = scenario.with_values(&case.values)?;
+        match run_scenario(&s, &Progress::new()).and_then(|r| RunSummary::of(&r)) {
+            Ok(summary) => Ok(SweepRow {
+                values: case.values.clone(),
+                summary: Some(summary),
+                error: None,
+            }),
+            Err(e @ (StudyError::Cancelled(_) | StudyError::Io { .. })) => Err(e),
+            Err(e) => Ok(SweepRow {
+                values: case.values.clone(),
+                summary: None,
+                error: Some(e.to_string()),
+            }),
+        }
+    })?;
+    let mut csv = String::new();
+    for axis in &scenario.study.sweep {
+        csv.push_str(&axis.parameter);
+        csv.push(',');
+    }
+    csv.push_str("SL_rp_L,SL_rp_R,SL_sp_L,SL_sp_R,error\n");
+    for r in &rows {
+        for (_, v) in &r.values {
+            csv.push_str(&format!("{v},"));
+        }
+        match &r.summary {
+            Some(s) => {
+                let l = &s.load_sharing;
+                csv.push_str(&format!(
+                    "{},{},{},{},\n",
+                    l.rp_left.global_sl,
+                    l.rp_right.global_sl,
+                    l.sp_left.global_sl,
+                    l.sp_right.global_sl
+                ));
+            }
+            None => csv.push_str(&format!(
+                ",,,,\"{}\"\n",
+                r.error.clone().unwrap_or_default().replace('"', "'")
+            )),
+        }
+    }
+    write_file(&dir.join("sweep.csv"), csv.as_bytes())?;
+    write_json(
+        &dir.join("summary.json"),
+        &serde_json::json!({
+            "windtrain_version": env!("CARGO_PKG_VERSION"),
+            "scenario": scenario,
+            "cases": rows,
+            "units": {"load_sharing": "dimensionless", "timing_s": "s"},
+        }),
+    )?;
+    Ok(rows)
+}
