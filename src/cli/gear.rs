@@ -1,18 +1,443 @@
-//! `windtrain gear`: the herringbone planetary gear model (issue 5).
+//! `windtrain gear`: the herringbone planetary gear model (issue 5): `modes`, `static`, `simulate`.
+//!
+//! The configuration has two sections, `gearbox` (`windtrain_gear::GearboxConfig`) and
+//! `gear_solver` (`windtrain_gear::GearSimConfig`), the same names as in a scenario, so
+//! `--set gearbox.sun_support_n_per_m=1e7` means the same thing here and in `windtrain run`.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use windtrain_core::{ConfigError, Validate};
+use windtrain_gear::{
+    GearModel, GearRun, GearSimConfig, GearboxConfig, ModeClass, TorqueSeries, simulate,
+};
 
 use super::common::{CliError, CliResult, Common};
 
-/// Herringbone planetary gear model.
+/// Configuration of the `windtrain gear` commands.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct GearCommandConfig {
+    /// The gearbox.
+    pub gearbox: GearboxConfig,
+    /// The time integration (used by `simulate`).
+    pub gear_solver: GearSimConfig,
+}
+
+impl Validate for GearCommandConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        self.gearbox.validate().map_err(|e| e.prefixed("gearbox"))?;
+        self.gear_solver
+            .validate()
+            .map_err(|e| e.prefixed("gear_solver"))
+    }
+}
+
+/// Herringbone planetary gear model: modes, static load sharing, time simulation.
 #[derive(Debug, clap::Args)]
 pub struct Args {
+    #[command(subcommand)]
+    command: GearCommand,
+}
+
+#[derive(Debug, clap::Subcommand)]
+enum GearCommand {
+    /// Natural frequencies of the mean-stiffness model, classified by planet-phase pattern.
+    Modes(ModesArgs),
+    /// Static mesh forces per planet, side and mesh, and the load-sharing coefficients.
+    Static(StaticArgs),
+    /// Time simulation (RK4) under a constant or given carrier torque.
+    Simulate(SimulateArgs),
+}
+
+#[derive(Debug, clap::Args)]
+struct ModesArgs {
+    /// Number of planets N (same as --set gearbox.planet_count=N).
+    #[arg(long, value_name = "N")]
+    planets: Option<usize>,
+    /// Planet position angles in degrees, comma separated (default: equal spacing).
+    #[arg(long, value_name = "DEG,DEG,...", value_delimiter = ',')]
+    planet_angles_deg: Option<Vec<f64>>,
+    /// Carrier speed in rpm for the mesh-frequency lines of the Campbell table.
+    #[arg(long, value_name = "RPM")]
+    carrier_speed_rpm: Option<f64>,
+    /// Include the mass-normalised mode shapes in the JSON output.
+    #[arg(long)]
+    shapes: bool,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Debug, clap::Args)]
+struct StaticArgs {
+    /// Carrier input torque in N m (default: input power / carrier speed, 1.302e6 N m).
+    #[arg(long, value_name = "N_M")]
+    torque_n_m: Option<f64>,
+    #[command(flatten)]
+    common: Common,
+}
+
+#[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("load").args(["torque_n_m", "torque"])))]
+struct SimulateArgs {
+    /// Constant carrier input torque in N m (default: input power / carrier speed).
+    #[arg(long, value_name = "N_M")]
+    torque_n_m: Option<f64>,
+    /// Carrier torque time series: CSV with columns time in s, torque in N m (header optional).
+    #[arg(long, value_name = "FILE.csv")]
+    torque: Option<PathBuf>,
+    /// Simulated time in s (overrides gear_solver.duration_s).
+    #[arg(long, value_name = "S")]
+    duration_s: Option<f64>,
+    /// Start of the load-sharing window in s (overrides gear_solver.transient_s).
+    #[arg(long, value_name = "S")]
+    transient_s: Option<f64>,
+    /// Output sample rate in Hz (overrides gear_solver.output_rate_hz).
+    #[arg(long, value_name = "HZ")]
+    output_rate_hz: Option<f64>,
+    /// Fixed RK4 step in s (default: automatic from the stability limit).
+    #[arg(long, value_name = "S")]
+    step_s: Option<f64>,
+    /// Output directory for the CSV time series and summary.json.
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
     #[command(flatten)]
     common: Common,
 }
 
 /// Run `windtrain gear`.
 pub fn run(a: Args) -> CliResult {
-    let _ = a.common;
-    Err(CliError::failed(
-        "`windtrain gear` is not implemented yet (issue 5)",
-    ))
+    match a.command {
+        GearCommand::Modes(m) => run_modes(m),
+        GearCommand::Static(s) => run_static(s),
+        GearCommand::Simulate(s) => run_simulate(s),
+    }
+}
+
+fn gear_err(e: windtrain_gear::GearError) -> CliError {
+    match e {
+        windtrain_gear::GearError::Config(c) => CliError::input(c.prefixed("gearbox")),
+        windtrain_gear::GearError::StepAboveLimit { .. } | windtrain_gear::GearError::Torque(_) => {
+            CliError::input(e)
+        }
+        other => CliError::failed(other),
+    }
+}
+
+fn build(gearbox: &GearboxConfig, common: &Common) -> Result<GearModel, CliError> {
+    let model = GearModel::new(gearbox).map_err(gear_err)?;
+    if !common.quiet {
+        for w in &model.warnings {
+            eprintln!("windtrain: warning: {w}");
+        }
+    }
+    Ok(model)
+}
+
+fn class_name(c: ModeClass) -> &'static str {
+    match c {
+        ModeClass::RigidBody => "rigid-body",
+        ModeClass::Rotational => "rotational",
+        ModeClass::Translational => "translational",
+        ModeClass::Planet => "planet",
+    }
+}
+
+fn run_modes(a: ModesArgs) -> CliResult {
+    let mut cfg: GearCommandConfig = a.common.load()?;
+    if let Some(n) = a.planets {
+        cfg.gearbox.planet_count = n;
+    }
+    if let Some(ang) = a.planet_angles_deg {
+        cfg.gearbox.planet_angles_deg = ang;
+    }
+    if let Some(rpm) = a.carrier_speed_rpm {
+        cfg.gearbox.carrier_speed_rpm = rpm;
+    }
+    let model = build(&cfg.gearbox, &a.common)?;
+    let modes = model.modes().map_err(gear_err)?;
+    let fm = cfg.gearbox.mesh_frequency_hz();
+    let rpm = cfg.gearbox.carrier_speed_rpm;
+    // Campbell table: natural frequencies do not depend on speed in this model (gyroscopic and
+    // centripetal terms neglected); the mesh harmonics l f_m grow linearly with it.
+    let speeds: Vec<f64> = (0..=12).map(|i| 1.5 * rpm * i as f64 / 12.0).collect();
+    let zr = cfg.gearbox.ring_teeth as f64;
+    let harmonics: Vec<serde_json::Value> = (1..=6)
+        .map(|l| {
+            serde_json::json!({
+                "harmonic": l,
+                "frequency_hz": speeds.iter().map(|n| l as f64 * zr * n / 60.0).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let mut crossings = Vec::new();
+    for (i, m) in modes.iter().enumerate() {
+        for l in 1..=6 {
+            if m.frequency_hz <= 0.0 {
+                continue;
+            }
+            let n_cross = m.frequency_hz * 60.0 / (l as f64 * zr);
+            if n_cross <= speeds[speeds.len() - 1] {
+                crossings.push(serde_json::json!({
+                    "mode": i, "harmonic": l, "carrier_speed_rpm": n_cross,
+                    "frequency_hz": m.frequency_hz
+                }));
+            }
+        }
+    }
+    let list: Vec<serde_json::Value> = modes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let mut v = serde_json::json!({
+                "index": i,
+                "frequency_hz": m.frequency_hz,
+                "class": class_name(m.class),
+                "harmonic": m.harmonic,
+                "multiplicity": m.multiplicity,
+                "purity": m.purity,
+            });
+            if a.shapes {
+                v["shape"] = serde_json::json!(m.shape);
+            }
+            v
+        })
+        .collect();
+    let summary = serde_json::json!({
+        "dofs": model.dofs(),
+        "planet_count": cfg.gearbox.planet_count,
+        "equally_spaced": cfg.gearbox.equally_spaced(),
+        "mesh_frequency_hz": fm,
+        "gyroscopic_terms": "neglected (frequencies valid at zero carrier speed)",
+        "modes": list,
+        "campbell": { "carrier_speed_rpm": speeds, "mesh_harmonics": harmonics, "crossings": crossings },
+        "warnings": model.warnings,
+    });
+    let mut text = format!(
+        "{} modes of the {}-planet gearbox (mesh frequency {:.3} Hz at {} rpm)\n",
+        modes.len(),
+        cfg.gearbox.planet_count,
+        fm,
+        rpm
+    );
+    let _ = writeln!(
+        text,
+        "{:>5} {:>12} {:>14} {:>3} {:>4}",
+        "mode", "freq_hz", "class", "k", "mult"
+    );
+    for (i, m) in modes.iter().enumerate() {
+        let _ = writeln!(
+            text,
+            "{i:>5} {:>12.3} {:>14} {:>3} {:>4}",
+            m.frequency_hz,
+            class_name(m.class),
+            m.harmonic,
+            m.multiplicity
+        );
+    }
+    a.common.report(&summary, text.trim_end())
+}
+
+fn run_static(a: StaticArgs) -> CliResult {
+    let cfg: GearCommandConfig = a.common.load()?;
+    let model = build(&cfg.gearbox, &a.common)?;
+    let t = a
+        .torque_n_m
+        .unwrap_or_else(|| cfg.gearbox.nominal_carrier_torque_n_m());
+    let s = model.static_solution(t).map_err(gear_err)?;
+    let names = model.layout.mesh_names();
+    let meshes: Vec<serde_json::Value> = names
+        .iter()
+        .enumerate()
+        .map(|(j, n)| serde_json::json!({"mesh": n, "force_n": s.mesh_force_n[j], "sl": s.sl[j]}))
+        .collect();
+    let summary = serde_json::json!({
+        "carrier_torque_n_m": t,
+        "sun_torque_n_m": t / model.geometry.ratio,
+        "geometry": model.geometry,
+        "sun_planet_mesh_n_per_m": model.sun_planet_mesh_n_per_m,
+        "ring_planet_mesh_n_per_m": model.ring_planet_mesh_n_per_m,
+        "meshes": meshes,
+        "global": s.global,
+        "warnings": model.warnings,
+    });
+    let mut text = format!("static solution at carrier torque {t:.6e} N m\n");
+    for (j, n) in names.iter().enumerate() {
+        let _ = writeln!(
+            text,
+            "{n:<16} force {:>14.3} N  sl {:.9}",
+            s.mesh_force_n[j], s.sl[j]
+        );
+    }
+    let g = s.global;
+    let _ = write!(
+        text,
+        "global SL: sp L {:.9} sp R {:.9} rp L {:.9} rp R {:.9}",
+        g.sp_left, g.sp_right, g.rp_left, g.rp_right
+    );
+    a.common.report(&summary, &text)
+}
+
+/// Read a two-column CSV (time s, torque N m); a non-numeric first line is a header.
+fn read_torque_csv(path: &Path) -> Result<TorqueSeries, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
+    let mut time_s = Vec::new();
+    let mut torque_n_m = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let cols: Vec<&str> = line
+            .split([',', ';', '\t', ' '])
+            .filter(|c| !c.is_empty())
+            .collect();
+        let parsed: Option<(f64, f64)> = match cols.as_slice() {
+            [a, b, ..] => a.parse().ok().zip(b.parse().ok()),
+            _ => None,
+        };
+        match parsed {
+            Some((t, q)) => {
+                time_s.push(t);
+                torque_n_m.push(q);
+            }
+            None if time_s.is_empty() && i == 0 => continue, // header
+            None => {
+                return Err(CliError::input(format!(
+                    "{}:{}: expected two numbers (time in s, torque in N m), got `{line}`",
+                    path.display(),
+                    i + 1
+                )));
+            }
+        }
+    }
+    let s = TorqueSeries { time_s, torque_n_m };
+    s.check()
+        .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
+    Ok(s)
+}
+
+fn write_csv(path: &Path, header: &[String], time: &[f64], cols: &[Vec<f64>]) -> CliResult {
+    let f = std::fs::File::create(path)
+        .map_err(|e| CliError::failed(format!("cannot write {}: {e}", path.display())))?;
+    let mut w = std::io::BufWriter::new(f);
+    let mut line = String::from("time_s");
+    for h in header {
+        line.push(',');
+        line.push_str(h);
+    }
+    writeln!(w, "{line}")?;
+    for (k, t) in time.iter().enumerate() {
+        line.clear();
+        let _ = write!(line, "{t:.9e}");
+        for c in cols {
+            let _ = write!(line, ",{:.9e}", c[k]);
+        }
+        writeln!(w, "{line}")?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+fn run_simulate(a: SimulateArgs) -> CliResult {
+    let mut cfg: GearCommandConfig = a.common.load()?;
+    if let Some(d) = a.duration_s {
+        cfg.gear_solver.duration_s = d;
+    }
+    if let Some(t) = a.transient_s {
+        cfg.gear_solver.transient_s = t;
+    } else if a.duration_s.is_some() && cfg.gear_solver.transient_s >= cfg.gear_solver.duration_s {
+        cfg.gear_solver.transient_s = 0.25 * cfg.gear_solver.duration_s;
+    }
+    if let Some(r) = a.output_rate_hz {
+        cfg.gear_solver.output_rate_hz = r;
+    }
+    if a.step_s.is_some() {
+        cfg.gear_solver.step_s = a.step_s;
+    }
+    cfg.validate()?;
+    let model = build(&cfg.gearbox, &a.common)?;
+    let torque = match (&a.torque, a.torque_n_m) {
+        (Some(p), _) => read_torque_csv(p)?,
+        (None, Some(t)) => TorqueSeries::constant(t),
+        (None, None) => TorqueSeries::constant(cfg.gearbox.nominal_carrier_torque_n_m()),
+    };
+    std::fs::create_dir_all(&a.out)
+        .map_err(|e| CliError::failed(format!("cannot create {}: {e}", a.out.display())))?;
+    let t0 = std::time::Instant::now();
+    let sim = cfg.gear_solver.clone();
+    let run: GearRun = a
+        .common
+        .run_with_progress("gear simulate", |p| simulate(&model, &torque, &sim, p))
+        .map_err(gear_err)?;
+    let wall = t0.elapsed().as_secs_f64();
+    write_csv(
+        &a.out.join("mesh_forces.csv"),
+        &run.mesh_names
+            .iter()
+            .map(|n| format!("{n}_n"))
+            .collect::<Vec<_>>(),
+        &run.time_s,
+        &run.mesh_force_n,
+    )?;
+    write_csv(
+        &a.out.join("load_sharing.csv"),
+        &run.mesh_names
+            .iter()
+            .map(|n| format!("sl_{n}"))
+            .collect::<Vec<_>>(),
+        &run.time_s,
+        &run.sl,
+    )?;
+    write_csv(
+        &a.out.join("displacements.csv"),
+        &run.dof_names,
+        &run.time_s,
+        &run.displacement,
+    )?;
+    write_csv(
+        &a.out.join("bearing_forces.csv"),
+        &run.bearing_names
+            .iter()
+            .map(|n| format!("{n}_n"))
+            .collect::<Vec<_>>(),
+        &run.time_s,
+        &run.bearing_force_n,
+    )?;
+    let summary = serde_json::json!({
+        "global": run.global,
+        "global_amplitude": run.global_amplitude,
+        "window_start_s": sim.transient_s,
+        "window_samples": run.window_samples,
+        "unloaded_samples": run.unloaded_samples,
+        "step_s": run.step_s,
+        "step_limit_s": run.step_limit_s,
+        "step_count": run.step_count,
+        "duration_s": run.time_s.last().copied().unwrap_or(0.0),
+        "output_rate_hz": sim.output_rate_hz,
+        "wall_time_s": wall,
+        "files": ["mesh_forces.csv", "load_sharing.csv", "displacements.csv", "bearing_forces.csv"],
+        "warnings": model.warnings,
+        "config": cfg,
+    });
+    let text_json = serde_json::to_string_pretty(&summary).map_err(CliError::failed)?;
+    std::fs::write(a.out.join("summary.json"), text_json)?;
+    let g = run.global;
+    let text = format!(
+        "simulated {:.3} s in {:.2} s wall: {} RK4 steps of {:.4e} s (stability limit {:.4e} s)\nglobal SL: sp L {:.6} sp R {:.6} rp L {:.6} rp R {:.6}\nwrote {}",
+        run.time_s.last().copied().unwrap_or(0.0),
+        wall,
+        run.step_count,
+        run.step_s,
+        run.step_limit_s,
+        g.sp_left,
+        g.sp_right,
+        g.rp_left,
+        g.rp_right,
+        a.out.display()
+    );
+    a.common.report(&summary, &text)
 }

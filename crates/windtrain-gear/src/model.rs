@@ -287,7 +287,7 @@ impl GearModel {
         ] {
             let r = k / kiso;
             if !(0.5..=2.0).contains(&r) {
-                let b_implied = k / (2.0 * kiso / c.helix_face_width_m);
+                let b_implied = r * c.helix_face_width_m;
                 warnings.push(format!(
                     "{name} = {k:.3e} N/m is {r:.2} times the ISO 6336-1 method B value {kiso:.3e} N/m for helix_face_width_m = {} m; it implies a face width of {b_implied:.3} m per helix",
                     c.helix_face_width_m
@@ -703,7 +703,11 @@ mod tests {
         let m = GearModel::new(&GearboxConfig::default()).unwrap();
         assert_eq!(m.warnings.len(), 2, "{:?}", m.warnings);
         // reference/gear.md: 2.53e10 N/m implies about 1.39 m of total face width, 0.7 m a helix.
-        assert!(m.warnings[0].contains("face width"));
+        assert!(
+            m.warnings[0].contains("face width of 0.69"),
+            "{}",
+            m.warnings[0]
+        );
         let iso = GearModel::new(&GearboxConfig {
             mesh_stiffness_model: MeshStiffnessModel::Iso6336B,
             ..Default::default()
