@@ -8,10 +8,12 @@
 // pyo3's macros expand to code that trips these lints.
 #![allow(unsafe_code)]
 
+mod aero;
 mod analysis;
 mod config;
 mod convert;
 mod errors;
+mod gear;
 mod paper;
 mod pipeline;
 mod runner;
@@ -34,6 +36,8 @@ fn _windtrain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     pipeline::register(m)?;
     wind::register(m)?;
     paper::register(m)?;
+    aero::register(m)?;
+    gear::register(m)?;
     m.add_function(wrap_pyfunction!(_debug_spin, m)?)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
     Ok(())

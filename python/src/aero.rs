@@ -1,0 +1,244 @@
+//! The rotor stage from Python: `TurbineConfig`, `AeroRunConfig`, `Turbine` with steady operating
+//! points and Cp/Ct/Cq tables, and time marching through a `WindField` (paper eqs. 37-38).
+
+use numpy::{AllowTypeChange, PyArrayLike1};
+use pyo3::prelude::*;
+use windtrain::aero::{AeroError, OperatingPoint, Turbine};
+
+use crate::config_class;
+use crate::convert::to_py;
+use crate::errors::{IntoPyErr, PyResultExt, SimulationError, argument_error, config_error};
+use crate::runner;
+use crate::wind::PyWindField;
+
+config_class!(
+    PyTurbineConfig,
+    "TurbineConfig",
+    windtrain::aero::TurbineConfig
+);
+config_class!(
+    PyAeroRunConfig,
+    "AeroRunConfig",
+    windtrain::aero::AeroRunConfig
+);
+
+impl IntoPyErr for AeroError {
+    fn into_py_err(self) -> PyErr {
+        match self {
+            AeroError::Config(c) => c.into_py_err(),
+            AeroError::Cancelled(c) => c.into_py_err(),
+            AeroError::Io { .. } => pyo3::exceptions::PyOSError::new_err(self.to_string()),
+            AeroError::OperatingPoint(_) => config_error(None, self.to_string()),
+            AeroError::Parse { .. }
+            | AeroError::Polar { .. }
+            | AeroError::Blade(_)
+            | AeroError::Turbine(_) => config_error(None, self.to_string()),
+            other => SimulationError::new_err(other.to_string()),
+        }
+    }
+}
+
+/// A rotor: blade geometry, polars, speed, pitch and BEM switches (from a `TurbineConfig`).
+#[pyclass(module = "windtrain._windtrain", name = "Turbine", frozen)]
+pub struct PyTurbine {
+    config: windtrain::aero::TurbineConfig,
+    inner: Turbine,
+}
+
+#[pymethods]
+impl PyTurbine {
+    /// The turbine of `config` (a `TurbineConfig`, a dict, or None for the paper's rotor).
+    #[new]
+    #[pyo3(signature = (config = None))]
+    fn py_new(config: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let cfg = PyTurbineConfig::extract_arg(config, "config")?;
+        let inner = cfg.to_turbine().py_err()?;
+        Ok(PyTurbine { config: cfg, inner })
+    }
+
+    /// The configuration this turbine was built from.
+    #[getter]
+    fn config(&self) -> PyTurbineConfig {
+        PyTurbineConfig {
+            inner: self.config.clone(),
+        }
+    }
+
+    /// Turbine name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.inner.name
+    }
+
+    /// Number of blades.
+    #[getter]
+    fn n_blades(&self) -> usize {
+        self.inner.n_blades
+    }
+
+    /// Rotor (tip) radius, m.
+    #[getter]
+    fn rotor_radius_m(&self) -> f64 {
+        self.inner.rotor_radius_m()
+    }
+
+    /// Hub radius, m.
+    #[getter]
+    fn hub_radius_m(&self) -> f64 {
+        self.inner.hub_radius_m
+    }
+
+    /// Hub height, m.
+    #[getter]
+    fn hub_height_m(&self) -> f64 {
+        self.inner.hub_height_m
+    }
+
+    /// Rotor speed, rpm.
+    #[getter]
+    fn rotor_speed_rpm(&self) -> f64 {
+        self.inner.rotor_speed_rpm
+    }
+
+    /// Swept area, m^2.
+    #[getter]
+    fn swept_area_m2(&self) -> f64 {
+        self.inner.swept_area_m2()
+    }
+
+    /// Steady operating point in uniform wind `wind_speed_m_s` (m/s) at the turbine's rotor speed,
+    /// or at `rotor_speed_rpm`, or at tip-speed ratio `tsr`; pitch `pitch_deg` (default the
+    /// turbine's). A dict: tsr, cp, ct, cq, power_w, torque_n_m, thrust_n, element arrays.
+    #[pyo3(signature = (wind_speed_m_s, *, rotor_speed_rpm = None, tsr = None, pitch_deg = None))]
+    fn steady_point<'py>(
+        &self,
+        py: Python<'py>,
+        wind_speed_m_s: f64,
+        rotor_speed_rpm: Option<f64>,
+        tsr: Option<f64>,
+        pitch_deg: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let pitch_rad = pitch_deg.map_or(self.inner.pitch_rad, f64::to_radians);
+        let op = match (rotor_speed_rpm, tsr) {
+            (Some(_), Some(_)) => {
+                return Err(config_error(
+                    Some("tsr"),
+                    "give rotor_speed_rpm or tsr, not both",
+                ));
+            }
+            (None, Some(l)) => {
+                if !(l.is_finite() && l > 0.0) {
+                    return Err(argument_error("tsr", l, "(0, inf)"));
+                }
+                OperatingPoint::from_tsr(&self.inner, wind_speed_m_s, l, pitch_rad)
+            }
+            (rpm, None) => OperatingPoint {
+                wind_speed_m_s,
+                rotor_speed_rpm: rpm.unwrap_or(self.inner.rotor_speed_rpm),
+                pitch_rad,
+            },
+        };
+        let t = &self.inner;
+        let r = py
+            .detach(|| windtrain::aero::steady_point(t, &op))
+            .py_err()?;
+        to_py(py, &r)
+    }
+
+    /// Cp, Ct, Cq over tip-speed ratios `tsr` (rows) and pitch angles `pitch_deg` (columns) at
+    /// `wind_speed_m_s`; a dict with (n_tsr, n_pitch) arrays. In parallel on `n_threads`.
+    #[pyo3(signature = (tsr, pitch_deg, *, wind_speed_m_s = 11.0, n_threads = None, progress = false))]
+    fn performance_table<'py>(
+        &self,
+        py: Python<'py>,
+        tsr: PyArrayLike1<'py, f64, AllowTypeChange>,
+        pitch_deg: PyArrayLike1<'py, f64, AllowTypeChange>,
+        wind_speed_m_s: f64,
+        n_threads: Option<i64>,
+        progress: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let tsr = tsr.as_array().to_vec();
+        let pitch = pitch_deg.as_array().to_vec();
+        if tsr.is_empty() {
+            return Err(argument_error("tsr", "[]", "at least one value"));
+        }
+        if pitch.is_empty() {
+            return Err(argument_error("pitch_deg", "[]", "at least one value"));
+        }
+        let threads = runner::threads_arg(n_threads)?;
+        let t = &self.inner;
+        let r = runner::run(py, "Cp table", threads, progress, |_| {
+            windtrain::aero::performance_table(t, wind_speed_m_s, &tsr, &pitch)
+        })?
+        .py_err()?;
+        let d = to_py(py, &r)?;
+        d.set_item("rosco_text", r.to_rosco())?;
+        Ok(d)
+    }
+
+    /// Time-march the rotor through `field` (a `WindField`) with `run` (an `AeroRunConfig`, a
+    /// dict, or None: defaults, with the duration clipped to the field's); a dict of arrays.
+    #[pyo3(signature = (field, run = None, *, n_threads = None, progress = false))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        field: &Bound<'py, PyWindField>,
+        run: Option<&Bound<'py, PyAny>>,
+        n_threads: Option<i64>,
+        progress: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let explicit = run.is_some_and(|r| !r.is_none());
+        let mut cfg = PyAeroRunConfig::extract_arg(run, "run")?;
+        let f = &field.get().inner;
+        if !explicit {
+            let span = f.grid().nt as f64 * f.dt_s();
+            if span > 0.0 {
+                cfg.duration_s = cfg.duration_s.min(span);
+            }
+        }
+        let threads = runner::threads_arg(n_threads)?;
+        let t = &self.inner;
+        let r = runner::run(py, "rotor", threads, progress, |p| {
+            windtrain::aero::simulate(t, f, &cfg, p)
+        })?
+        .py_err()?;
+        to_py(py, &r)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Turbine(name={:?}, n_blades={}, rotor_radius_m={}, rotor_speed_rpm={})",
+            self.inner.name,
+            self.inner.n_blades,
+            self.inner.rotor_radius_m(),
+            self.inner.rotor_speed_rpm
+        )
+    }
+
+    /// Pickles as its configuration (rebuilt on unpickling).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
+        let st = crate::config::state(&slf.get().config)?;
+        Ok((
+            slf.get_type().getattr("_from_state")?,
+            (pyo3::types::PyBytes::new(slf.py(), &st),),
+        ))
+    }
+
+    /// Rebuild from pickle state (the configuration as JSON bytes).
+    #[staticmethod]
+    fn _from_state(state: &[u8]) -> PyResult<Self> {
+        let cfg: windtrain::aero::TurbineConfig = crate::config::from_state(state)?;
+        let inner = cfg.to_turbine().py_err()?;
+        Ok(PyTurbine { config: cfg, inner })
+    }
+}
+
+/// Add this module's classes.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyTurbineConfig>()?;
+    m.add_class::<PyAeroRunConfig>()?;
+    m.add_class::<PyTurbine>()?;
+    Ok(())
+}

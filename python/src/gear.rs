@@ -1,0 +1,238 @@
+//! The gear stage from Python: `GearboxConfig`, `GearSimConfig`, and `GearModel` with its
+//! matrices, natural modes, static solution and RK4 simulation (paper eqs. 1-22, 39-40).
+
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, IntoPyArray, PyArray2, PyArrayLike1};
+use pyo3::prelude::*;
+use windtrain::gear::{GearError, GearModel, TorqueSeries};
+
+use crate::config_class;
+use crate::convert::to_py;
+use crate::errors::{IntoPyErr, PyResultExt, SimulationError, config_error};
+use crate::runner;
+
+config_class!(
+    PyGearboxConfig,
+    "GearboxConfig",
+    windtrain::gear::GearboxConfig
+);
+config_class!(
+    PyGearSimConfig,
+    "GearSimConfig",
+    windtrain::gear::GearSimConfig
+);
+
+impl IntoPyErr for GearError {
+    fn into_py_err(self) -> PyErr {
+        match self {
+            GearError::Config(c) => c.into_py_err(),
+            GearError::StepAboveLimit { .. } => config_error(Some("step_s"), self.to_string()),
+            GearError::Torque(_) => config_error(Some("torque"), self.to_string()),
+            GearError::Cancelled(c) => c.into_py_err(),
+            other => SimulationError::new_err(other.to_string()),
+        }
+    }
+}
+
+fn matrix<'py>(py: Python<'py>, m: nalgebra::DMatrix<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (r, c) = m.shape();
+    // nalgebra is column-major; numpy wants row-major: transpose into a row-major buffer.
+    let mut v = Vec::with_capacity(r * c);
+    for i in 0..r {
+        for j in 0..c {
+            v.push(m[(i, j)]);
+        }
+    }
+    Ok(Array2::from_shape_vec((r, c), v)
+        .map_err(|e| SimulationError::new_err(e.to_string()))?
+        .into_pyarray(py))
+}
+
+/// The assembled lumped-parameter model of a herringbone planetary stage (8N + 20 DOF).
+#[pyclass(module = "windtrain._windtrain", name = "GearModel", frozen)]
+pub struct PyGearModel {
+    config: windtrain::gear::GearboxConfig,
+    inner: GearModel,
+}
+
+#[pymethods]
+impl PyGearModel {
+    /// The model of `config` (a `GearboxConfig`, a dict, or None for Table 2's gearbox).
+    #[new]
+    #[pyo3(signature = (config = None))]
+    fn py_new(config: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let cfg = PyGearboxConfig::extract_arg(config, "config")?;
+        let inner = GearModel::new(&cfg).py_err()?;
+        Ok(PyGearModel { config: cfg, inner })
+    }
+
+    /// The configuration this model was built from.
+    #[getter]
+    fn config(&self) -> PyGearboxConfig {
+        PyGearboxConfig {
+            inner: self.config.clone(),
+        }
+    }
+
+    /// Number of degrees of freedom.
+    #[getter]
+    fn dofs(&self) -> usize {
+        self.inner.dofs()
+    }
+
+    /// DOF names in matrix order.
+    #[getter]
+    fn dof_names(&self) -> Vec<String> {
+        self.inner.layout.dof_names()
+    }
+
+    /// Half-mesh names in mesh-index order.
+    #[getter]
+    fn mesh_names(&self) -> Vec<String> {
+        self.inner.layout.mesh_names()
+    }
+
+    /// Mass matrix M (dofs, dofs), kg or kg m^2.
+    fn mass_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        matrix(py, self.inner.mass_matrix())
+    }
+
+    /// Stiffness matrix K (dofs, dofs), N/m or N m/rad.
+    fn stiffness_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        matrix(py, self.inner.stiffness_matrix())
+    }
+
+    /// Damping matrix C (dofs, dofs), N s/m or N m s/rad.
+    fn damping_matrix<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        matrix(py, self.inner.damping_matrix())
+    }
+
+    /// Natural modes: a dict with `frequency_hz` (n_modes,), `class` (list of str), `harmonic`,
+    /// `multiplicity`, `purity` (n_modes,) and mass-normalised `shape` (n_modes, dofs).
+    fn modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = &self.inner;
+        let modes = py.detach(|| m.modes()).py_err()?;
+        let v =
+            serde_json::to_value(&modes).map_err(|e| SimulationError::new_err(e.to_string()))?;
+        // Columns of the list of modes, so each is one array.
+        let mut cols = serde_json::Map::new();
+        if let serde_json::Value::Array(items) = v {
+            for key in [
+                "frequency_hz",
+                "class",
+                "harmonic",
+                "multiplicity",
+                "purity",
+                "shape",
+            ] {
+                let col: Vec<serde_json::Value> = items
+                    .iter()
+                    .map(|it| it.get(key).cloned().unwrap_or(serde_json::Value::Null))
+                    .collect();
+                cols.insert(key.to_string(), serde_json::Value::Array(col));
+            }
+        }
+        crate::convert::value_to_py(py, &serde_json::Value::Object(cols))
+    }
+
+    /// Static equilibrium under a constant carrier torque (N m): displacements, mesh forces,
+    /// static load sharing; a dict.
+    fn static_solution<'py>(
+        &self,
+        py: Python<'py>,
+        carrier_torque_n_m: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        if !carrier_torque_n_m.is_finite() {
+            return Err(crate::errors::argument_error(
+                "carrier_torque_n_m",
+                carrier_torque_n_m,
+                "finite N m",
+            ));
+        }
+        let m = &self.inner;
+        let s = py
+            .detach(|| m.static_solution(carrier_torque_n_m))
+            .py_err()?;
+        to_py(py, &s)
+    }
+
+    /// The RK4 stability limit from the damped first-order eigenvalues; a dict.
+    fn stability_limit<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let m = &self.inner;
+        let s = py.detach(|| windtrain::gear::stability_limit(m)).py_err()?;
+        to_py(py, &s)
+    }
+
+    /// Simulate under a carrier torque: a constant (N m), or `(time_s, torque_n_m)` arrays
+    /// (linear interpolation); `sim` is a `GearSimConfig`, a dict or None. A dict of arrays:
+    /// displacement (dofs, nt), mesh_force_n and sl (meshes, nt), the global SL (eq. 40), ...
+    #[pyo3(signature = (torque, sim = None, *, n_threads = None, progress = false))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        torque: &Bound<'py, PyAny>,
+        sim: Option<&Bound<'py, PyAny>>,
+        n_threads: Option<i64>,
+        progress: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let series = if let Ok(c) = torque.extract::<f64>() {
+            TorqueSeries::constant(c)
+        } else if let Ok((t, q)) = torque.extract::<(
+            PyArrayLike1<'py, f64, AllowTypeChange>,
+            PyArrayLike1<'py, f64, AllowTypeChange>,
+        )>() {
+            TorqueSeries {
+                time_s: t.as_array().to_vec(),
+                torque_n_m: q.as_array().to_vec(),
+            }
+        } else {
+            return Err(config_error(
+                Some("torque"),
+                "torque must be a number (N m) or a (time_s, torque_n_m) pair of arrays",
+            ));
+        };
+        let cfg = PyGearSimConfig::extract_arg(sim, "sim")?;
+        let threads = runner::threads_arg(n_threads)?;
+        let m = &self.inner;
+        let r = runner::run(py, "gear", threads, progress, |p| {
+            windtrain::gear::simulate(m, &series, &cfg, p)
+        })?
+        .py_err()?;
+        to_py(py, &r)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "GearModel(planets={}, dofs={})",
+            self.config.planet_count,
+            self.inner.dofs()
+        )
+    }
+
+    /// Pickles as its configuration (the model is rebuilt on unpickling).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
+        let st = crate::config::state(&slf.get().config)?;
+        Ok((
+            slf.get_type().getattr("_from_state")?,
+            (pyo3::types::PyBytes::new(slf.py(), &st),),
+        ))
+    }
+
+    /// Rebuild from pickle state (the configuration as JSON bytes).
+    #[staticmethod]
+    fn _from_state(state: &[u8]) -> PyResult<Self> {
+        let cfg: windtrain::gear::GearboxConfig = crate::config::from_state(state)?;
+        let inner = GearModel::new(&cfg).py_err()?;
+        Ok(PyGearModel { config: cfg, inner })
+    }
+}
+
+/// Add this module's classes.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyGearboxConfig>()?;
+    m.add_class::<PyGearSimConfig>()?;
+    m.add_class::<PyGearModel>()?;
+    Ok(())
+}
