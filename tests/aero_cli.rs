@@ -1,0 +1,114 @@
+//! `windtrain rotor` and `windtrain aero` end to end: JSON summary fields, the ROSCO table file,
+//! the time-series CSV, and one-line errors for bad input.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::process::Command;
+
+fn windtrain() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_windtrain"))
+}
+
+#[test]
+fn rotor_json_has_the_documented_fields() {
+    let out = windtrain()
+        .args([
+            "rotor",
+            "--turbine",
+            "paper",
+            "--wind-speed-m-s",
+            "12",
+            "--format",
+            "json",
+            "--elements",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for k in ["cp", "ct", "cq", "power_w", "torque_n_m", "thrust_n", "tsr"] {
+        assert!(v[k].is_f64(), "{k}");
+    }
+    // P = Q Omega and Cp = P / (1/2 rho V^3 A): consistency of the summary (1e-9 relative)
+    let p = v["power_w"].as_f64().unwrap();
+    let q = v["torque_n_m"].as_f64().unwrap();
+    assert!((p - q * 11.0 * std::f64::consts::PI / 30.0).abs() < 1e-9 * p);
+    let cp = p / (0.5 * 1.225 * 12f64.powi(3) * std::f64::consts::PI * 38.75f64.powi(2));
+    assert!((cp - v["cp"].as_f64().unwrap()).abs() < 1e-9);
+    assert_eq!(v["status"]["converged"].as_u64().unwrap(), 57);
+    assert_eq!(v["elements"]["r_m"].as_array().unwrap().len(), 19);
+}
+
+#[test]
+fn rotor_table_and_aero_write_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let table = dir.path().join("Cp_Ct_Cq.txt");
+    let out = windtrain()
+        .args([
+            "rotor",
+            "table",
+            "--turbine",
+            "nrel5mw",
+            "--tsr-n",
+            "5",
+            "--pitch-n",
+            "3",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&table)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&table).unwrap();
+    assert!(text.contains("# Power coefficient") && text.contains("# Torque coefficient"));
+    let run = dir.path().join("run");
+    let out = windtrain()
+        .args([
+            "aero",
+            "--turbine",
+            "paper",
+            "--duration-s",
+            "2",
+            "--no-turbulence",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(run.join("aero.csv")).unwrap();
+    // header + 201 samples at dt 0.01 s over 2 s
+    assert_eq!(csv.lines().count(), 202);
+    assert!(csv.starts_with("time_s,azimuth_rad,hub_torque_n_m"));
+}
+
+#[test]
+fn bad_input_is_one_line_with_nonzero_exit() {
+    let out = windtrain()
+        .args(["rotor", "--wind-speed-m-s=-3"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("wind speed"), "{err}");
+    let out = windtrain()
+        .args(["rotor", "--set", "turbine.pitch_deg=200"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("turbine.pitch_deg"));
+}
