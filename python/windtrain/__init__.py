@@ -18,10 +18,16 @@ call; all but ``ConfigError`` derive from ``WindtrainError``. File-system failur
 
 from windtrain._api import aero_stage, gear_stage, run_scenario, sweep
 from windtrain._windtrain import (
+    AeroRunConfig,
     CancelledError,
     ConfigError,
+    GearboxConfig,
+    GearModel,
+    GearSimConfig,
     Scenario,
     SimulationError,
+    Turbine,
+    TurbineConfig,
     WindConfig,
     WindField,
     WindtrainError,
@@ -36,15 +42,23 @@ from windtrain._windtrain import (
 )
 from windtrain.results import AeroSeries, GearSeries, RunResult, SweepResult
 
+from windtrain import paper  # noqa: E402  (the paper's analyses: windtrain.paper.*)
+
 __all__ = [
     "__version__",
     # configuration
     "Scenario",
     "WindConfig",
+    "TurbineConfig",
+    "AeroRunConfig",
+    "GearboxConfig",
+    "GearSimConfig",
     "default_scenario",
     # stages
     "generate_wind",
     "WindField",
+    "Turbine",
+    "GearModel",
     # study
     "run_scenario",
     "aero_stage",
@@ -60,6 +74,7 @@ __all__ = [
     "contribution_rates",
     "integrated_shares",
     "rate_of_change",
+    "paper",
     # errors
     "WindtrainError",
     "ConfigError",

@@ -1,0 +1,183 @@
+"""The paper's analyses (sections 3-4) in a few calls, each returning plain dicts of numpy arrays.
+
+Every function takes a :class:`~windtrain.Scenario` (or a dict of overrides, or ``None`` for the
+paper's defaults) and the usual ``n_threads=`` / ``progress=`` keywords. Case lengths and grids
+default to the scenario's ``study.paper`` section, exactly as ``windtrain paper`` uses them.
+
+========================  =========================================  ==========================
+function                  reproduces                                 plot helper
+========================  =========================================  ==========================
+torque_over_revolution    Figs. 9-11 (blade and hub torque)          plot.torque_over_revolution
+stiffness_grid            Figs. 12-15 (global SL over K_x, K_p)      plot.stiffness_grid
+effect_runs               eq. 41, Figs. 16-23 (five runs, one seed)  plot.contribution_rates,
+                                                                     plot.dynamics_comparison
+one_factor_table          Tables 3-4 (shear exponent, tower radius)  plot.one_factor_table
+seed_spread               SL over seeds vs K_gamma                   -
+wind_speed_bins           SL from cut-in to cut-out vs K_gamma       -
+========================  =========================================  ==========================
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from windtrain import _windtrain as _native
+from windtrain._windtrain import Scenario
+from windtrain.results import RunResult
+
+#: Scenario paths of the support stiffnesses swept in Figs. 12-15, N/m.
+K_SUN = "gearbox.sun_support_n_per_m"
+K_PLANET = "gearbox.planet_support_n_per_m"
+K_RING = "gearbox.ring_support_n_per_m"
+
+ScenarioLike = Scenario | Mapping[str, Any] | None
+
+
+def _scenario(s: ScenarioLike) -> Scenario:
+    if s is None:
+        return Scenario()
+    if isinstance(s, Scenario):
+        return s
+    return Scenario.from_dict(dict(s))
+
+
+def torque_over_revolution(
+    scenario: ScenarioLike = None, *, n_threads: int | None = None, progress: bool = False
+) -> dict[str, Any]:
+    """Figs. 9-11: blade and hub torque over one revolution from t = 10 s with shear only,
+    shear + tower shadow, and all three effects."""
+    return _native.paper_torque_over_revolution(
+        _scenario(scenario), n_threads=n_threads, progress=progress
+    )
+
+
+def stiffness_grid(
+    scenario: ScenarioLike = None,
+    *,
+    x: str = "sun",
+    x_n_per_m: npt.ArrayLike | None = None,
+    y_n_per_m: npt.ArrayLike | None = None,
+    n_threads: int | None = None,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """Figs. 12-15: global SL over a grid of the sun (``x="sun"``, Figs. 12-13) or ring
+    (``x="ring"``, Figs. 14-15) support stiffness times the planet support stiffness, N/m.
+
+    Grids default to ``study.paper.grid_points`` log-spaced values between ``grid_min_n_per_m``
+    and ``grid_max_n_per_m``. Result arrays ``sl_rp_left`` etc. are ``[y][x]``.
+    """
+    s = _scenario(scenario)
+    paths = {"sun": K_SUN, "ring": K_RING}
+    if x not in paths:
+        raise _native.ConfigError(f"x = {x!r} is not one of 'sun', 'ring'")
+    p = s["study.paper"]
+    default = _native.log_space(p["grid_min_n_per_m"], p["grid_max_n_per_m"], p["grid_points"])
+    xs = default if x_n_per_m is None else np.asarray(x_n_per_m, dtype=np.float64)
+    ys = default if y_n_per_m is None else np.asarray(y_n_per_m, dtype=np.float64)
+    return _native.paper_stiffness_grid(
+        s, paths[x], xs, ys, n_threads=n_threads, progress=progress
+    )
+
+
+class EffectRuns:
+    """The five runs on one seed behind eq. 41 and Figs. 16-23: all effects, each removed, and
+    steady uniform inflow. Picklable."""
+
+    NAMES = ("all", "no_turbulence", "no_tower_shadow", "no_wind_shear", "steady")
+
+    def __init__(self, native: _native.EffectRuns):
+        self._native = native
+
+    def __getitem__(self, name: str) -> RunResult:
+        """One run as a :class:`~windtrain.RunResult` (``"all"``, ``"no_turbulence"``, ...)."""
+        return RunResult._from_native(self._native.run(name))
+
+    def contribution(self) -> dict[str, Any]:
+        """Eq. 41 contribution rates of each effect (paper and robust definitions), Figs. 16-17."""
+        return self._native.contribution()
+
+    def dynamics(self) -> dict[str, Any]:
+        """Mesh forces and displacements with turbulence against steady inflow, Figs. 18-23."""
+        return self._native.dynamics()
+
+    def __repr__(self) -> str:
+        return repr(self._native)
+
+
+def effect_runs(
+    scenario: ScenarioLike = None, *, n_threads: int | None = None, progress: bool = False
+) -> EffectRuns:
+    """Run the five effect cases of eq. 41 in parallel on the scenario's seed."""
+    return EffectRuns(
+        _native.paper_effect_runs(_scenario(scenario), n_threads=n_threads, progress=progress)
+    )
+
+
+def one_factor_table(
+    scenario: ScenarioLike = None,
+    parameter: str = "wind.shear_exponent",
+    values: npt.ArrayLike | None = None,
+    *,
+    effects: tuple[bool, bool, bool] | None = None,
+    label: str | None = None,
+    n_threads: int | None = None,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """Tables 3-4: one run per value of ``parameter``, effects ``(turbulence, shear, shadow)``.
+
+    ``parameter="wind.shear_exponent"`` (Table 3, shear only, values from
+    ``study.paper.shear_exponents``) or ``"wind.tower_top_radius_m"`` (Table 4, shear and
+    shadow, values from ``study.paper.tower_top_radii_m``).
+    """
+    s = _scenario(scenario)
+    p = s["study.paper"]
+    if values is None:
+        if parameter == "wind.shear_exponent":
+            values = p["shear_exponents"]
+        elif parameter == "wind.tower_top_radius_m":
+            values = p["tower_top_radii_m"]
+        else:
+            raise _native.ConfigError(f"values: give the values to sweep {parameter!r} over")
+    if effects is None:
+        effects = (False, True, parameter == "wind.tower_top_radius_m")
+    return _native.paper_one_factor_table(
+        s,
+        parameter,
+        np.asarray(values, dtype=np.float64),
+        effects=effects,
+        label=label,
+        n_threads=n_threads,
+        progress=progress,
+    )
+
+
+def seed_spread(
+    scenario: ScenarioLike = None,
+    n_seeds: int | None = None,
+    *,
+    n_threads: int | None = None,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """Global SL over ``n_seeds`` seeds (default ``study.paper.seeds``), all effects on."""
+    s = _scenario(scenario)
+    n = s["study.paper.seeds"] if n_seeds is None else n_seeds
+    return _native.paper_seed_spread(s, n, n_threads=n_threads, progress=progress)
+
+
+def wind_speed_bins(
+    scenario: ScenarioLike = None,
+    speeds_m_s: npt.ArrayLike | None = None,
+    *,
+    n_threads: int | None = None,
+    progress: bool = False,
+) -> dict[str, Any]:
+    """Global SL at hub wind speeds (default ``study.paper.wind_bins_m_s``), m/s."""
+    s = _scenario(scenario)
+    v = s["study.paper.wind_bins_m_s"] if speeds_m_s is None else speeds_m_s
+    return _native.paper_wind_speed_bins(
+        s, np.asarray(v, dtype=np.float64), n_threads=n_threads, progress=progress
+    )
