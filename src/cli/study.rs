@@ -113,9 +113,33 @@ pub fn run(mut a: RunArgs) -> CliResult {
 
 /// Run `windtrain paper`.
 pub fn paper(a: PaperArgs) -> CliResult {
-    let _scenario = load_scenario(&a.common)?;
-    let _ = (a.out, a.full, a.resume);
-    Err(CliError::failed(
-        "`windtrain paper` is not implemented yet (issue 6)",
-    ))
+    let mut scenario = load_scenario(&a.common)?;
+    if a.full {
+        scenario.study.paper = windtrain_study::PaperConfig::full();
+    }
+    let out = a.out.clone();
+    let results = a
+        .common
+        .run_with_progress("paper", |p| {
+            windtrain_study::run_paper(&scenario, Some(&out), a.resume, p)
+        })
+        .map_err(failed)?;
+    windtrain_study::write_paper(&results, &out).map_err(failed)?;
+    let t = &results.timing_s;
+    let text = format!(
+        "report: {}\nsummary: {}\nwall time {:.1} s (figs 9-11 {:.1} s, stiffness grids {:.1} s, effect runs {:.1} s, tables {:.1} s, seeds {:.1} s, wind bins {:.1} s)",
+        out.join("report.html").display(),
+        out.join("summary.json").display(),
+        t.total,
+        t.torque_revolution,
+        t.stiffness_sweeps,
+        t.effect_runs,
+        t.tables,
+        t.seeds,
+        t.wind_bins
+    );
+    a.common.report(
+        &serde_json::json!({"report": out.join("report.html"), "summary": out.join("summary.json"), "timing_s": t}),
+        &text,
+    )
 }

@@ -71,7 +71,7 @@ fn is_fatal(e: &StudyError) -> bool {
 pub struct RevolutionCase {
     /// `shear`, `shear+shadow` or `shear+shadow+turbulence`.
     pub label: String,
-    /// Azimuth of blade 1 from the start of the revolution, deg (0 = up).
+    /// Azimuth of blade 1 from the start of the revolution, unwrapped, deg (0 = up).
     pub azimuth_deg: Vec<f64>,
     /// Torque of each blade, `[blade][sample]`, N m.
     pub blade_torque_n_m: Vec<Vec<f64>>,
@@ -159,13 +159,17 @@ pub fn torque_over_revolution(
 }
 
 fn revolution_case(label: &str, a: &AeroSeries) -> RevolutionCase {
+    // Unwrap the azimuth (reported in [0, 2 pi)) so the revolution runs 0..360 deg.
     let psi0 = a.azimuth_rad.first().copied().unwrap_or(0.0);
-    let rel: Vec<f64> = a.azimuth_rad.iter().map(|p| p - psi0).collect();
-    let azimuth_deg: Vec<f64> = a
-        .azimuth_rad
-        .iter()
-        .map(|p| p.to_degrees().rem_euclid(360.0))
-        .collect();
+    let mut rel = Vec::with_capacity(a.azimuth_rad.len());
+    let mut offset = 0.0;
+    for (k, p) in a.azimuth_rad.iter().enumerate() {
+        if k > 0 && *p < a.azimuth_rad[k - 1] - std::f64::consts::PI {
+            offset += std::f64::consts::TAU;
+        }
+        rel.push(p + offset - psi0);
+    }
+    let azimuth_deg: Vec<f64> = rel.iter().map(|p| p.to_degrees()).collect();
     let hub = &a.hub_torque_n_m;
     let n = hub.len().max(1) as f64;
     let mean = hub.iter().sum::<f64>() / n;
@@ -182,7 +186,10 @@ fn revolution_case(label: &str, a: &AeroSeries) -> RevolutionCase {
         .0;
     RevolutionCase {
         label: label.to_string(),
-        blade_min_azimuth_deg: azimuth_deg.get(kmin).copied().unwrap_or(0.0),
+        blade_min_azimuth_deg: azimuth_deg
+            .get(kmin)
+            .map(|v| (v + psi0.to_degrees()).rem_euclid(360.0))
+            .unwrap_or(0.0),
         azimuth_deg,
         hub_mean_n_m: mean,
         hub_range_n_m: max - min,

@@ -18,6 +18,7 @@ pub mod contribution;
 pub mod error;
 pub mod loadsharing;
 pub mod output;
+pub mod paper;
 pub mod pipeline;
 pub mod plot;
 pub mod report;
@@ -27,6 +28,7 @@ pub mod timeseries;
 
 pub use error::StudyError;
 pub use output::{RunSummary, run_scenario_sweep, write_run};
+pub use paper::{PaperResults, run_paper, write_paper};
 pub use pipeline::{
     AeroSeries, GearSeries, GlobalLoadSharing, RunResult, aero_stage, gear_stage, run_scenario,
 };
