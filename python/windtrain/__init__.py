@@ -42,7 +42,7 @@ from windtrain._windtrain import (
 )
 from windtrain.results import AeroSeries, GearSeries, RunResult, SweepResult
 
-from windtrain import paper  # noqa: E402  (the paper's analyses: windtrain.paper.*)
+from windtrain import paper, plot  # noqa: E402  (windtrain.paper.*, windtrain.plot.*)
 
 __all__ = [
     "__version__",
@@ -75,6 +75,7 @@ __all__ = [
     "integrated_shares",
     "rate_of_change",
     "paper",
+    "plot",
     # errors
     "WindtrainError",
     "ConfigError",
