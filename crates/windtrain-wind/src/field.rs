@@ -22,6 +22,8 @@ pub struct SynthesisReport {
     pub n_frequencies: usize,
     /// Circulant embedding size [My, Mz] (0 if not used).
     pub circulant_embedding: [usize; 2],
+    /// Frequencies where the minimal circulant torus was indefinite and a padded one was used.
+    pub padded_frequencies: usize,
     /// Frequencies where the circulant embedding stayed indefinite and the dense path was used.
     pub dense_fallback_frequencies: usize,
     /// uw mixing weights clamped to |c| <= 1 (0 means the uw cross-spectrum is exact).

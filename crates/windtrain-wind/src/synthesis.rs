@@ -159,12 +159,13 @@ struct Setup {
     floor: f64,
     seed: u64,
     path: Path,
-    embedding: Option<Embedding>,
+    embeddings: Vec<Embedding>,
 }
 
 #[derive(Default, Clone, Copy)]
 struct FreqInfo {
     fallback: bool,
+    padded: bool,
     clamped: usize,
 }
 
@@ -189,16 +190,12 @@ impl Setup {
             .map(|&z| self.spectra.uw_coherency(f, z))
             .collect();
         let mut rng = rng_for(self.seed, k);
-        let n_noise = match (self.path, &self.embedding) {
-            (Path::Circulant, Some(e)) => e.len(),
-            _ => n,
-        };
-        let xa = phases(&mut rng, n_noise);
-        let xv = phases(&mut rng, n_noise);
-        let xb = phases(&mut rng, n_noise);
         let mut info = FreqInfo::default();
         let [xu, xv, xw] = match self.path {
             Path::Diagonal => {
+                let xa = phases(&mut rng, n);
+                let xv = phases(&mut rng, n);
+                let xb = phases(&mut rng, n);
                 let mut w = vec![Complex64::new(0.0, 0.0); n];
                 for p in 0..n {
                     let c = r[p % self.nz];
@@ -206,15 +203,31 @@ impl Setup {
                 }
                 [xa, xv, w]
             }
-            Path::Kronecker => self.kronecker(f, &r, &xa, &xv, &xb, &mut info)?,
-            Path::Dense => self.dense(f, &r, &xa, &xv, &xb, &mut info)?,
-            Path::Circulant => match self.circulant(f, &r, &xa, &xv, &xb, &mut info) {
+            Path::Kronecker => {
+                let (xa, xv, xb) = (
+                    phases(&mut rng, n),
+                    phases(&mut rng, n),
+                    phases(&mut rng, n),
+                );
+                self.kronecker(f, &r, &xa, &xv, &xb, &mut info)?
+            }
+            Path::Dense => {
+                let (xa, xv, xb) = (
+                    phases(&mut rng, n),
+                    phases(&mut rng, n),
+                    phases(&mut rng, n),
+                );
+                self.dense(f, &r, &xa, &xv, &xb, &mut info)?
+            }
+            Path::Circulant => match self.circulant(f, &r, &mut rng, &mut info) {
                 Some(x) => x,
                 None => {
                     info.fallback = true;
-                    let xa = phases(&mut rng, n);
-                    let xv = phases(&mut rng, n);
-                    let xb = phases(&mut rng, n);
+                    let (xa, xv, xb) = (
+                        phases(&mut rng, n),
+                        phases(&mut rng, n),
+                        phases(&mut rng, n),
+                    );
                     self.dense(f, &r, &xa, &xv, &xb, &mut info)?
                 }
             },
@@ -353,26 +366,29 @@ impl Setup {
         &self,
         f: f64,
         r: &[f64],
-        xa: &[Complex64],
-        xv: &[Complex64],
-        xb: &[Complex64],
+        rng: &mut ChaCha8Rng,
         info: &mut FreqInfo,
     ) -> Option<[Vec<Complex64>; 3]> {
-        let e = self.embedding.as_ref()?;
-        let m = e.len();
-        let lam: Vec<Vec<f64>> = (0..3)
-            .map(|c| {
-                e.eigenvalues(|a, b| {
-                    self.floor(
-                        self.coherence
-                            .gamma(c, f, a as f64 * self.dy, b as f64 * self.dz),
-                    )
+        // The smallest torus whose eigenvalues are all non-negative at this frequency.
+        let (level, e, lam) = self.embeddings.iter().enumerate().find_map(|(level, e)| {
+            let lam: Vec<Vec<f64>> = (0..3)
+                .map(|c| {
+                    e.eigenvalues(|a, b| {
+                        let (dy, dz) = (a as f64 * self.dy, b as f64 * self.dz);
+                        self.floor(self.coherence.gamma(c, f, dy, dz))
+                    })
                 })
-            })
-            .collect();
-        if lam.iter().any(|l| min_eigenvalue(l) < NEGATIVE_TOLERANCE) {
-            return None;
-        }
+                .collect();
+            lam.iter()
+                .all(|l| min_eigenvalue(l) >= NEGATIVE_TOLERANCE)
+                .then_some((level, e, lam))
+        })?;
+        info.padded = level > 0;
+        let m = e.len();
+        let xa = phases(rng, m);
+        let xv = phases(rng, m);
+        let xb = phases(rng, m);
+        let (xa, xv, xb) = (&xa[..], &xv[..], &xb[..]);
         let sq: Vec<Vec<f64>> = lam
             .iter()
             .map(|l| l.iter().map(|v| (v.max(0.0) / m as f64).sqrt()).collect())
@@ -415,34 +431,14 @@ fn mix(xa: &[Complex64], xb: &[Complex64], c: &[f64], info: &mut FreqInfo) -> Ve
         .collect()
 }
 
-/// Choose the circulant torus: the minimal embedding, padded (doubled, up to 8x per side) until the
-/// eigenvalues are non-negative at a set of test frequencies.
-fn plan_embedding(s: &Setup, kmax: usize) -> Embedding {
-    let (ny, nz) = (s.ny, s.nz);
-    let tests: Vec<f64> = [1usize, 2, 5, 20, 100, kmax / 2, kmax]
+/// Circulant tori tried in turn per frequency: the minimal embedding 2(n-1) per side, then 2x
+/// and 4x padded (long correlation at low frequency needs a larger torus).
+fn embeddings(ny: usize, nz: usize) -> Vec<Embedding> {
+    let (my, mz) = ((2 * (ny - 1)).max(2), (2 * (nz - 1)).max(2));
+    [1, 2, 4]
         .iter()
-        .filter(|&&k| k >= 1 && k <= kmax)
-        .map(|&k| k as f64 * s.df)
-        .collect();
-    let mut my = (2 * (ny - 1)).max(2);
-    let mut mz = (2 * (nz - 1)).max(2);
-    for _ in 0..4 {
-        let e = Embedding::new(my, mz);
-        let ok = tests.iter().all(|&f| {
-            (0..3).all(|c| {
-                let l = e.eigenvalues(|a, b| {
-                    s.floor(s.coherence.gamma(c, f, a as f64 * s.dy, b as f64 * s.dz))
-                });
-                min_eigenvalue(&l) >= NEGATIVE_TOLERANCE
-            })
-        });
-        if ok {
-            return e;
-        }
-        my *= 2;
-        mz *= 2;
-    }
-    Embedding::new(my / 2, mz / 2)
+        .map(|&m| Embedding::new(m * my, m * mz))
+        .collect()
 }
 
 /// Generate the wind field of `cfg`: turbulence (if switched on) on the grid plus the analytic
@@ -490,12 +486,11 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
         floor: cfg.coherence_floor,
         seed: cfg.seed,
         path,
-        embedding: None,
+        embeddings: Vec::new(),
     };
     if path == Path::Circulant {
-        let e = plan_embedding(&setup, kmax);
-        report.circulant_embedding = [e.my, e.mz];
-        setup.embedding = Some(e);
+        setup.embeddings = embeddings(ny, nz);
+        report.circulant_embedding = [setup.embeddings[0].my, setup.embeddings[0].mz];
     }
     report.path = path.name().into();
     report.n_frequencies = kmax;
@@ -526,6 +521,7 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
         })
         .collect::<Result<Vec<_>, WindError>>()?;
     report.dense_fallback_frequencies = infos.iter().filter(|i| i.fallback).count();
+    report.padded_frequencies = infos.iter().filter(|i| i.padded).count();
     report.clamped_uw_weights = infos.iter().map(|i| i.clamped).sum();
     report.spectral_s = t0.elapsed().as_secs_f64();
 
