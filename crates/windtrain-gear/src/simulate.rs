@@ -286,6 +286,20 @@ impl Rhs<'_> {
     }
 }
 
+/// x -= r (r^T M x) / (r^T M r).
+fn remove_rigid(r: &[f64], m: &[f64], x: &mut [f64], rmr: f64) {
+    let a: f64 = r
+        .iter()
+        .zip(m)
+        .zip(x.iter())
+        .map(|((r, m), x)| r * m * x)
+        .sum::<f64>()
+        / rmr;
+    for (xi, ri) in x.iter_mut().zip(r) {
+        *xi -= a * ri;
+    }
+}
+
 /// Simulate the gearbox under a carrier torque series, starting from the static equilibrium at
 /// t = 0 (torque and transmission errors at t = 0) at rest.
 pub fn simulate(
@@ -403,6 +417,14 @@ fn run(
             acc.add(&model.layout, &slbuf, loaded);
         }
     };
+    let rmr: f64 = model
+        .rigid_mode
+        .iter()
+        .zip(&model.mass)
+        .map(|(r, m)| r * r * m)
+        .sum();
+    remove_rigid(&model.rigid_mode, &model.mass, &mut q, rmr);
+    remove_rigid(&model.rigid_mode, &model.mass, &mut v, rmr);
     record(0.0, &q, &v, &mut rhs);
 
     let mut k1 = vec![0.0; n];
@@ -442,6 +464,10 @@ fn run(
             }
             step += 1;
         }
+        // Remove the rigid-body component that round-off feeds (boundary condition (a) leaves the
+        // rotation free; r.F = 0 and C r = 0 hold only to rounding).
+        remove_rigid(&model.rigid_mode, &model.mass, &mut q, rmr);
+        remove_rigid(&model.rigid_mode, &model.mass, &mut v, rmr);
         let t = (o + 1) as f64 * dt_out;
         let qm = q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if !qm.is_finite() || v.iter().any(|x| !x.is_finite()) || qm > bound {
@@ -494,6 +520,52 @@ fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sparse_rhs_equals_dense_matrices() {
+        let m = GearModel::new(&crate::GearboxConfig::default()).unwrap();
+        let n = m.dofs();
+        let q: Vec<f64> = (0..n)
+            .map(|i| 1e-6 * ((i * 7919) % 13) as f64 - 6e-6)
+            .collect();
+        let v: Vec<f64> = (0..n)
+            .map(|i| 1e-4 * ((i * 104729) % 11) as f64 - 5e-4)
+            .collect();
+        let t = 0.0123;
+        let mut rhs = Rhs {
+            m: &m,
+            minv: m.mass.iter().map(|x| 1.0 / x).collect(),
+            cs: vec![(0.0, 0.0); m.harmonics()],
+        };
+        let mut a = vec![0.0; n];
+        rhs.accel(t, 1e6, &q, &v, &mut a);
+        let k = m.stiffness_matrix();
+        let c = m.damping_matrix();
+        let mut f = vec![0.0; n];
+        m.load_vector(1e6, &mut f);
+        let mut cs = vec![(0.0, 0.0); m.harmonics()];
+        harmonic_table(m.mesh_frequency_rad_s, t, &mut cs);
+        for (j, mesh) in m.meshes.iter().enumerate() {
+            let (e, de) = m.te(j, &cs);
+            for jj in 0..mesh.spring.len {
+                f[mesh.spring.idx[jj]] +=
+                    (mesh.spring.k * e + mesh.spring.c * de) * mesh.spring.coef[jj];
+            }
+        }
+        let qv = nalgebra::DVector::from_vec(q.clone());
+        let vv = nalgebra::DVector::from_vec(v.clone());
+        let kq = &k * &qv;
+        let cv = &c * &vv;
+        for i in 0..n {
+            let dense = (f[i] - kq[i] - cv[i]) / m.mass[i];
+            let scale = (kq[i].abs() + cv[i].abs() + f[i].abs()) / m.mass[i] + 1e-30;
+            assert!(
+                (a[i] - dense).abs() < 1e-12 * scale,
+                "dof {i}: {} vs {dense}",
+                a[i]
+            );
+        }
+    }
 
     #[test]
     fn rk4_limits_match_the_stability_polynomial() {
