@@ -1,0 +1,171 @@
+//! `windtrain run` and `windtrain paper` from the command line: refused scenarios name their
+//! fields before any work starts; a short run writes every promised file; a sweep interrupted
+//! part-way and resumed gives the same table as one run straight through.
+
+use std::process::Command;
+
+fn windtrain() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_windtrain"))
+}
+
+#[test]
+fn incompatible_scenarios_are_refused_naming_the_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["--set", "simulation.transient_s=30"],
+            &["simulation.transient_s", "simulation.duration_s"],
+        ),
+        (
+            &["--set", "wind.tower_top_radius_m=0"],
+            &["wind.tower_shadow", "wind.tower_top_radius_m"],
+        ),
+        (
+            &["--set", "wind.grid_width_m=40"],
+            &["wind.grid_width_m", "turbine.kind"],
+        ),
+        (
+            &[
+                "--set",
+                "study.sweep=[{parameter = \"gearbox.no_such_stiffness\", values = [1e8]}]",
+            ],
+            &["study.sweep[0].parameter", "gearbox.no_such_stiffness"],
+        ),
+    ];
+    for (args, fields) in cases {
+        let t0 = std::time::Instant::now();
+        let out = windtrain()
+            .arg("run")
+            .arg("--out")
+            .arg(dir.path().join("x"))
+            .args(*args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        for f in *fields {
+            assert!(err.contains(f), "{args:?}: {err}");
+        }
+        // Refused before any work: nothing was written.
+        assert!(!dir.path().join("x").exists(), "{args:?}");
+        let _ = t0;
+    }
+}
+
+#[test]
+fn shared_values_cannot_be_set_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.toml");
+    std::fs::write(&p, "[wind]\nseed = 3\n").unwrap();
+    let out = windtrain().arg("run").arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("simulation.seed"), "{err}");
+}
+
+#[test]
+fn a_short_run_writes_every_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("run");
+    let out = windtrain()
+        .args(["run", "--quiet", "--format", "json", "--seed", "3"])
+        .args([
+            "--set",
+            "simulation.duration_s=1.5",
+            "--set",
+            "simulation.transient_s=0.5",
+        ])
+        .arg("--out")
+        .arg(&out_dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        summary["load_sharing"]["rp_left"]["global_sl"]
+            .as_f64()
+            .unwrap()
+            >= 1.0
+    );
+    for f in [
+        "rotor.csv",
+        "gear.csv",
+        "windtrain.out",
+        "scenario.toml",
+        "summary.json",
+    ] {
+        assert!(out_dir.join(f).exists(), "{f}");
+    }
+    // The folder reproduces its run: summary.json holds the scenario, with the seed given.
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(s["scenario"]["simulation"]["seed"], 3);
+    let again = dir.path().join("again");
+    let out = windtrain()
+        .args(["run", "--quiet"])
+        .arg(out_dir.join("scenario.toml"))
+        .arg("--out")
+        .arg(&again)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(out_dir.join("gear.csv")).unwrap(),
+        std::fs::read_to_string(again.join("gear.csv")).unwrap(),
+        "same scenario, same seed: identical output"
+    );
+}
+
+#[test]
+fn resumed_sweep_equals_a_sweep_run_through() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("sweep.toml");
+    std::fs::write(
+        &scenario,
+        "[simulation]\nduration_s = 1.0\ntransient_s = 0.4\n\n[wind]\nturbulence = false\n\n\
+         [[study.sweep]]\nparameter = \"gearbox.sun_support_n_per_m\"\nvalues = [1e7, 1e8, 1e9]\n",
+    )
+    .unwrap();
+    let run = |out: &std::path::Path, extra: &[&str]| {
+        let o = windtrain()
+            .args(["run", "--quiet"])
+            .arg(&scenario)
+            .arg("--out")
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let straight = dir.path().join("straight");
+    run(&straight, &["--threads", "2"]);
+    // Simulate an interruption: keep only the first case of a second, serial sweep.
+    let resumed = dir.path().join("resumed");
+    run(&resumed, &["--threads", "1"]);
+    for id in ["case-0001", "case-0002"] {
+        std::fs::remove_file(resumed.join("cases").join(format!("{id}.json"))).unwrap();
+    }
+    std::fs::remove_file(resumed.join("sweep.csv")).unwrap();
+    let kept = std::fs::read_to_string(resumed.join("cases/case-0000.json")).unwrap();
+    run(&resumed, &["--resume"]);
+    assert_eq!(
+        kept,
+        std::fs::read_to_string(resumed.join("cases/case-0000.json")).unwrap(),
+        "a finished case is not recomputed"
+    );
+    // Serial (1 thread) + resumed against parallel (2 threads) straight through: the tables
+    // agree to the last digit (timings are not in the table).
+    assert_eq!(
+        std::fs::read_to_string(straight.join("sweep.csv")).unwrap(),
+        std::fs::read_to_string(resumed.join("sweep.csv")).unwrap()
+    );
+}
