@@ -22,6 +22,18 @@ pub enum MeshStiffnessModel {
     Iso6336B,
 }
 
+/// Time variation of the mesh stiffness (the paper: constant).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum MeshStiffnessVariation {
+    /// Constant (mean) mesh stiffness, as in the paper.
+    #[default]
+    Constant,
+    /// Rectangular wave from the number of tooth pairs in contact (total contact ratio), phased
+    /// per planet and side like the transmission errors; mean equal to the given stiffness.
+    Rectangular,
+}
+
 /// Parameters of the herringbone planetary gearbox (ring fixed, carrier in, sun out).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -111,6 +123,13 @@ pub struct GearboxConfig {
     pub te_stagger_rad: f64,
     /// Tangential pin position error of each planet in metres (empty = none).
     pub planet_position_error_m: Vec<f64>,
+    /// Time variation of the mesh stiffness (off by default, as in the paper).
+    pub mesh_stiffness_variation: MeshStiffnessVariation,
+    /// Tooth contact loss: zero mesh force when the teeth separate (off by default).
+    pub contact_loss: bool,
+    /// Backlash in m along the line of action (with `contact_loss`: width of the zero-force band
+    /// before back-flank contact).
+    pub backlash_m: f64,
     /// Nominal input power in W (Table 2: 1500 kW).
     pub input_power_w: f64,
     /// Carrier (rotor) speed in rpm (paper: 11).
@@ -162,6 +181,9 @@ impl Default for GearboxConfig {
             te_sun_ring_phase_rad: 0.0,
             te_stagger_rad: std::f64::consts::FRAC_PI_2,
             planet_position_error_m: Vec::new(),
+            mesh_stiffness_variation: MeshStiffnessVariation::Constant,
+            contact_loss: false,
+            backlash_m: 1e-4,
             input_power_w: 1.5e6,
             carrier_speed_rpm: 11.0,
         }
@@ -385,6 +407,7 @@ impl Validate for GearboxConfig {
                 "m",
             )?;
         }
+        in_range("backlash_m", self.backlash_m, 0.0, 0.01, "m")?;
         non_negative("input_power_w", self.input_power_w, "W")?;
         positive("carrier_speed_rpm", self.carrier_speed_rpm, "rpm")?;
         Ok(())

@@ -14,7 +14,7 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use crate::GearError;
-use crate::config::{GearboxConfig, MeshStiffnessModel};
+use crate::config::{GearboxConfig, MeshStiffnessModel, MeshStiffnessVariation};
 use crate::geometry::Geometry;
 use crate::iso6336::{IsoPair, IsoStiffness, iso6336_b};
 
@@ -198,6 +198,10 @@ impl Spring {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Mesh {
     pub spring: Spring,
+    /// Offset of this mesh in its tooth-mesh cycle, as a fraction of a mesh period.
+    pub cycle_offset: f64,
+    /// Total contact ratio (rectangular stiffness wave), or 0 for constant stiffness.
+    pub contact_ratio: f64,
     /// (A_l, B_l) per harmonic l = 1, 2, ... in m.
     pub te: Vec<(f64, f64)>,
 }
@@ -439,11 +443,24 @@ impl GearModel {
         let mut meshes = vec![
             Mesh {
                 spring: Spring::new(&[], 0.0, 0.0),
+                cycle_offset: 0.0,
+                contact_ratio: 0.0,
                 te: Vec::new()
             };
             lay.meshes()
         ];
         let (zs, zr) = (c.sun_teeth as f64, c.ring_teeth as f64);
+        // Total contact ratio of one helix: eps_alpha (ISO, nominal tips) + eps_beta = b sin(beta) /
+        // (pi m_n); only used by the rectangular stiffness wave.
+        let eps_beta = c.helix_face_width_m * c.helix_angle_deg.to_radians().sin()
+            / (std::f64::consts::PI * c.normal_module_m);
+        let (eps_sp, eps_rp) = match c.mesh_stiffness_variation {
+            MeshStiffnessVariation::Constant => (0.0, 0.0),
+            MeshStiffnessVariation::Rectangular => (
+                iso_sp.contact_ratio + eps_beta,
+                iso_rp.contact_ratio + eps_beta,
+            ),
+        };
         for (p, &ps) in psi.iter().enumerate() {
             for s in Side::BOTH {
                 let h = if s == Side::Left { 1.0 } else { -1.0 };
@@ -479,8 +496,11 @@ impl GearModel {
                         (a * ph.cos(), -a * ph.sin())
                     })
                     .collect();
+                let two_pi = 2.0 * std::f64::consts::PI;
                 meshes[lay.mesh_index(MeshKind::SunPlanet, s, p)] = Mesh {
                     spring: sp,
+                    cycle_offset: ((-zs * ps + stag) / two_pi).rem_euclid(1.0),
+                    contact_ratio: eps_sp,
                     te: te_sp,
                 };
                 let hr = -h;
@@ -513,6 +533,9 @@ impl GearModel {
                     .collect();
                 meshes[lay.mesh_index(MeshKind::RingPlanet, s, p)] = Mesh {
                     spring: rp,
+                    cycle_offset: ((c.te_sun_ring_phase_rad + zr * ps + stag) / two_pi)
+                        .rem_euclid(1.0),
+                    contact_ratio: eps_rp,
                     te: te_rp,
                 };
             }
@@ -573,16 +596,7 @@ impl GearModel {
 
     /// Dense mean stiffness matrix K (N/m, N/rad, N m/rad).
     pub fn stiffness_matrix(&self) -> DMatrix<f64> {
-        let n = self.dofs();
-        let mut k = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(self.diag_k.clone()));
-        debug_assert_eq!(k.nrows(), n);
-        for s in &self.springs {
-            s.add_outer(&mut k, s.k);
-        }
-        for m in &self.meshes {
-            m.spring.add_outer(&mut k, m.spring.k);
-        }
-        k
+        self.stiffness_matrix_scaled(1.0)
     }
 
     /// Dense damping matrix C.
@@ -649,6 +663,68 @@ impl GearModel {
         (e, de)
     }
 
+    /// Stiffness factor k(t) / k_mean of mesh `j` at `cycles` mesh periods since t = 0:
+    /// (pairs in contact) / (total contact ratio) for the rectangular wave, else 1.
+    #[inline]
+    pub(crate) fn stiffness_factor(&self, j: usize, cycles: f64) -> f64 {
+        let m = &self.meshes[j];
+        let eps = m.contact_ratio;
+        if eps <= 0.0 {
+            return 1.0;
+        }
+        let frac = (cycles + m.cycle_offset).rem_euclid(1.0);
+        let base = eps.floor();
+        let pairs = if frac < eps - base { base + 1.0 } else { base };
+        pairs / eps
+    }
+
+    /// Peak of the stiffness factor over all meshes (1 for constant stiffness).
+    pub(crate) fn peak_stiffness_factor(&self) -> f64 {
+        self.meshes
+            .iter()
+            .map(|m| {
+                if m.contact_ratio > 0.0 {
+                    (m.contact_ratio.floor() + 1.0) / m.contact_ratio
+                } else {
+                    1.0
+                }
+            })
+            .fold(1.0, f64::max)
+    }
+
+    /// Normal force of mesh `j` from deflection `d` = v.q - e (m), its rate `dd` (m/s) and the
+    /// mesh cycle position, with the optional stiffness wave and contact loss with backlash.
+    #[inline]
+    pub(crate) fn mesh_force_law(&self, j: usize, d: f64, dd: f64, cycles: f64) -> f64 {
+        let s = &self.meshes[j].spring;
+        let k = s.k * self.stiffness_factor(j, cycles);
+        if !self.config.contact_loss {
+            return k * d + s.c * dd;
+        }
+        // Contact loss: teeth only push. The dashpot cannot pull a separating pair, so the force
+        // is clipped at zero on the working flank and at zero from below on the back flank.
+        let b = self.config.backlash_m;
+        if d > 0.0 {
+            (k * d + s.c * dd).max(0.0)
+        } else if d < -b {
+            (k * (d + b) + s.c * dd).min(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Dense stiffness matrix with every mesh stiffness multiplied by `mesh_factor`.
+    pub(crate) fn stiffness_matrix_scaled(&self, mesh_factor: f64) -> DMatrix<f64> {
+        let mut k = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(self.diag_k.clone()));
+        for s in &self.springs {
+            s.add_outer(&mut k, s.k);
+        }
+        for m in &self.meshes {
+            m.spring.add_outer(&mut k, m.spring.k * mesh_factor);
+        }
+        k
+    }
+
     /// Highest harmonic order in any transmission error.
     pub(crate) fn harmonics(&self) -> usize {
         self.meshes.iter().map(|m| m.te.len()).max().unwrap_or(0)
@@ -696,6 +772,28 @@ mod tests {
         m.load_vector(1e6, &mut f);
         let w: f64 = f.iter().zip(&m.rigid_mode).map(|(a, b)| a * b).sum();
         assert!(w.abs() < 1e-9 * 1e6);
+    }
+
+    #[test]
+    fn rectangular_stiffness_wave_has_the_given_mean() {
+        let m = GearModel::new(&GearboxConfig {
+            mesh_stiffness_variation: MeshStiffnessVariation::Rectangular,
+            ..Default::default()
+        })
+        .unwrap();
+        for j in 0..m.meshes.len() {
+            let eps = m.meshes[j].contact_ratio;
+            // eps_alpha (1.57 sun, 1.82 ring) + eps_beta (0.46 for b = 0.09 m).
+            assert!((1.9..2.4).contains(&eps), "{eps}");
+            let n = 100_000;
+            let mean: f64 = (0..n)
+                .map(|i| m.stiffness_factor(j, (i as f64 + 0.5) / n as f64))
+                .sum::<f64>()
+                / n as f64;
+            // Midpoint sampling of a two-level wave: error <= 2 / n per jump.
+            assert!((mean - 1.0).abs() < 1e-4, "mesh {j}: mean {mean}");
+        }
+        assert!(m.peak_stiffness_factor() > 1.0);
     }
 
     #[test]

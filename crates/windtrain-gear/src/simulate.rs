@@ -142,7 +142,8 @@ fn rk4_radius(dr: f64, di: f64) -> f64 {
 /// Compute the RK4 stability limit from the damped first-order eigenvalues.
 pub fn stability_limit(model: &GearModel) -> Result<StepLimit, GearError> {
     let n = model.dofs();
-    let k = model.stiffness_matrix();
+    // With a stiffness wave the stiffest instant sets the limit (all meshes at their peak).
+    let k = model.stiffness_matrix_scaled(model.peak_stiffness_factor());
     let c = model.damping_matrix();
     let isq: Vec<f64> = model.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
     let mut a = DMatrix::zeros(2 * n, 2 * n);
@@ -229,6 +230,8 @@ struct Rhs<'a> {
     m: &'a GearModel,
     minv: Vec<f64>,
     cs: Vec<(f64, f64)>,
+    /// No stiffness wave and no contact loss: the plain linear force.
+    linear: bool,
 }
 
 impl Rhs<'_> {
@@ -256,6 +259,7 @@ impl Rhs<'_> {
             }
         }
         harmonic_table(m.mesh_frequency_rad_s, t, &mut self.cs);
+        let cycles = m.mesh_frequency_rad_s * t / (2.0 * std::f64::consts::PI);
         for (jm, mesh) in m.meshes.iter().enumerate() {
             let s = &mesh.spring;
             let (e, de) = m.te(jm, &self.cs);
@@ -265,7 +269,11 @@ impl Rhs<'_> {
                 d += s.coef[j] * q[s.idx[j]];
                 dd += s.coef[j] * v[s.idx[j]];
             }
-            let f = s.k * d + s.c * dd;
+            let f = if self.linear {
+                s.k * d + s.c * dd
+            } else {
+                m.mesh_force_law(jm, d, dd, cycles)
+            };
             for j in 0..8 {
                 a[s.idx[j]] -= f * s.coef[j];
             }
@@ -278,10 +286,11 @@ impl Rhs<'_> {
     fn mesh_forces(&mut self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
         let m = self.m;
         harmonic_table(m.mesh_frequency_rad_s, t, &mut self.cs);
+        let cycles = m.mesh_frequency_rad_s * t / (2.0 * std::f64::consts::PI);
         for (jm, mesh) in m.meshes.iter().enumerate() {
             let s = &mesh.spring;
             let (e, de) = m.te(jm, &self.cs);
-            out[jm] = s.k * (s.project(q) - e) + s.c * (s.project(v) - de);
+            out[jm] = m.mesh_force_law(jm, s.project(q) - e, s.project(v) - de, cycles);
         }
     }
 }
@@ -359,6 +368,7 @@ fn run(
         m: model,
         minv: model.mass.iter().map(|m| 1.0 / m).collect(),
         cs: vec![(0.0, 0.0); nh],
+        linear: model.peak_stiffness_factor() == 1.0 && !model.config.contact_loss,
     };
     let (mut q, mut v) = match initial {
         Some((q0, v0)) => {
@@ -536,6 +546,7 @@ mod tests {
             m: &m,
             minv: m.mass.iter().map(|x| 1.0 / x).collect(),
             cs: vec![(0.0, 0.0); m.harmonics()],
+            linear: true,
         };
         let mut a = vec![0.0; n];
         rhs.accel(t, 1e6, &q, &v, &mut a);
