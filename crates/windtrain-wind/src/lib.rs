@@ -12,6 +12,7 @@ pub mod config;
 pub mod error;
 pub mod field;
 pub mod inflow;
+pub mod io;
 pub mod linalg;
 pub mod mean_flow;
 pub mod spectrum;
@@ -24,6 +25,7 @@ pub use config::{
 pub use error::WindError;
 pub use field::{Grid, HubStatistics, SynthesisReport, WindField};
 pub use inflow::{Inflow, UniformInflow};
+pub use io::{BtsField, FileFormat, read_bts, write_any, write_bts, write_hawc2, write_npz};
 pub use mean_flow::MeanFlow;
 pub use spectrum::Spectra;
 pub use synthesis::{choose_path, generate, grid_of, memory_estimate_bytes};

@@ -1,0 +1,315 @@
+//! TurbSim `.bts` full-field files (little-endian stream, no record markers).
+//!
+//! Header (70 bytes + description): i16 file ID (7 non-periodic, 8 periodic); i32 nz, ny, n_tower,
+//! nt; f32 dz, dy, dt, U_hub, hub height, z of the lowest row; f32 slope/offset for u, v, w;
+//! i32 description length; ASCII description. Data: per time step, grid points with y fastest then
+//! z, then tower points; 3 x i16 (u, v, w) per point. Per component, slope = 65535 / (max - min)
+//! (1 if max = min), offset = -32768 - slope min, stored = round(clamp(slope v + offset)).
+
+use std::path::Path;
+
+use crate::error::WindError;
+use crate::field::{Grid, WindField};
+use crate::inflow::Inflow;
+
+const HEADER: usize = 70;
+
+/// A field read from a `.bts` file: total velocities on the grid (no analytic mean flow).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BtsField {
+    /// 7 (non-periodic) or 8 (periodic).
+    pub file_id: i16,
+    /// Grid: y centred on 0, z from the lowest row, time step and steps.
+    pub grid: Grid,
+    /// Hub-height mean speed from the header, m/s.
+    pub hub_speed_m_s: f64,
+    /// Hub height from the header, m.
+    pub hub_height_m: f64,
+    /// Description text.
+    pub description: String,
+    /// Total velocities, m/s, f32, shape (3, nt, ny, nz), z fastest.
+    pub data: Vec<f32>,
+    /// Tower-point velocities, m/s, shape (3, nt, n_tower) (usually empty).
+    pub tower: Vec<f32>,
+    /// Number of tower points.
+    pub n_tower: usize,
+}
+
+impl Inflow for BtsField {
+    fn velocity(&self, y_m: f64, z_m: f64, t_s: f64) -> [f64; 3] {
+        self.grid.interpolate(&self.data, y_m, z_m, t_s)
+    }
+
+    fn hub_mean_speed_m_s(&self) -> f64 {
+        self.hub_speed_m_s
+    }
+}
+
+fn scaling(values: impl Iterator<Item = f32>) -> (f32, f32) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values {
+        lo = lo.min(v as f64);
+        hi = hi.max(v as f64);
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        return (1.0, 0.0);
+    }
+    let slope = if hi > lo { 65535.0 / (hi - lo) } else { 1.0 };
+    let offset = -32768.0 - slope * lo;
+    (slope as f32, offset as f32)
+}
+
+fn quantise(v: f32, slope: f32, offset: f32) -> i16 {
+    let s = (slope as f64 * v as f64 + offset as f64).clamp(-32768.0, 32767.0);
+    s.round() as i16
+}
+
+/// Encode a total-velocity grid as `.bts` bytes.
+#[allow(clippy::too_many_arguments)]
+pub fn encode_bts(
+    grid: &Grid,
+    data: &[f32],
+    hub_speed_m_s: f64,
+    hub_height_m: f64,
+    periodic: bool,
+    description: &str,
+) -> Vec<u8> {
+    let (ny, nz, nt) = (grid.ny(), grid.nz(), grid.nt);
+    let n = ny * nz;
+    let desc: Vec<u8> = description
+        .bytes()
+        .filter(|b| b.is_ascii() && !b.is_ascii_control())
+        .take(200)
+        .collect();
+    let mut out = Vec::with_capacity(HEADER + desc.len() + 6 * n * nt);
+    out.extend_from_slice(&(if periodic { 8i16 } else { 7i16 }).to_le_bytes());
+    for v in [nz as i32, ny as i32, 0, nt as i32] {
+        out.extend_from_slice(&v.to_le_bytes());
+    }
+    let dz = if nz > 1 {
+        grid.z_m[1] - grid.z_m[0]
+    } else {
+        0.0
+    };
+    let dy = if ny > 1 {
+        grid.y_m[1] - grid.y_m[0]
+    } else {
+        0.0
+    };
+    for v in [dz, dy, grid.dt_s, hub_speed_m_s, hub_height_m, grid.z_m[0]] {
+        out.extend_from_slice(&(v as f32).to_le_bytes());
+    }
+    let sc: Vec<(f32, f32)> = (0..3)
+        .map(|c| scaling(data[c * nt * n..(c + 1) * nt * n].iter().copied()))
+        .collect();
+    for (s, o) in &sc {
+        out.extend_from_slice(&s.to_le_bytes());
+        out.extend_from_slice(&o.to_le_bytes());
+    }
+    out.extend_from_slice(&(desc.len() as i32).to_le_bytes());
+    out.extend_from_slice(&desc);
+    for t in 0..nt {
+        for iz in 0..nz {
+            for iy in 0..ny {
+                for (c, (s, o)) in sc.iter().enumerate() {
+                    let v = data[(c * nt + t) * n + iy * nz + iz];
+                    out.extend_from_slice(&quantise(v, *s, *o).to_le_bytes());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Write `field` as a TurbSim `.bts` (ID 8 if `periodic`, else 7): totals = turbulence + shear.
+pub fn write_bts(field: &WindField, path: &Path, periodic: bool) -> Result<(), WindError> {
+    let (data, nt) = field.node_totals(false);
+    let grid = Grid {
+        nt,
+        ..field.grid().clone()
+    };
+    let c = field.config();
+    let bytes = encode_bts(
+        &grid,
+        &data,
+        c.mean_speed_m_s,
+        c.hub_height_m,
+        periodic,
+        &super::provenance(field),
+    );
+    std::fs::write(path, bytes).map_err(|e| WindError::io(path, e))
+}
+
+/// Read a `.bts` file.
+pub fn read_bts(path: &Path) -> Result<BtsField, WindError> {
+    let bytes = std::fs::read(path).map_err(|e| WindError::io(path, e))?;
+    read_bts_bytes(&bytes, &path.display().to_string())
+}
+
+/// Parse `.bts` bytes (`name` is used in error messages). Truncated or inconsistent input is an
+/// error, never a panic.
+pub fn read_bts_bytes(b: &[u8], name: &str) -> Result<BtsField, WindError> {
+    let bad = |m: String| WindError::Format {
+        path: name.to_string(),
+        kind: "TurbSim .bts".into(),
+        message: m,
+    };
+    if b.len() < HEADER {
+        return Err(bad(format!(
+            "{} bytes is shorter than the 70-byte header",
+            b.len()
+        )));
+    }
+    let i16_at = |o: usize| i16::from_le_bytes([b[o], b[o + 1]]);
+    let i32_at = |o: usize| i32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]);
+    let f32_at = |o: usize| f32::from_le_bytes([b[o], b[o + 1], b[o + 2], b[o + 3]]);
+    let id = i16_at(0);
+    if id != 7 && id != 8 {
+        return Err(bad(format!("file ID {id} (expected 7 or 8)")));
+    }
+    let (nz, ny, ntwr, nt) = (i32_at(2), i32_at(6), i32_at(10), i32_at(14));
+    if nz < 1 || ny < 1 || ntwr < 0 || nt < 1 || nz > 100_000 || ny > 100_000 {
+        return Err(bad(format!(
+            "implausible sizes nz={nz} ny={ny} n_tower={ntwr} nt={nt}"
+        )));
+    }
+    let (nz, ny, ntwr, nt) = (nz as usize, ny as usize, ntwr as usize, nt as usize);
+    let h: Vec<f32> = (0..12).map(|i| f32_at(18 + 4 * i)).collect();
+    let (dz, dy, dt, u_hub, hub_ht, z_bot) = (h[0], h[1], h[2], h[3], h[4], h[5]);
+    if !(dt.is_finite() && dt > 0.0 && dz.is_finite() && dy.is_finite()) {
+        return Err(bad(format!("invalid steps dz={dz} dy={dy} dt={dt}")));
+    }
+    if (ny > 1 && dy <= 0.0) || (nz > 1 && dz <= 0.0) {
+        return Err(bad(format!("non-positive grid spacing dz={dz} dy={dy}")));
+    }
+    let scale: Vec<(f32, f32)> = (0..3).map(|c| (h[6 + 2 * c], h[7 + 2 * c])).collect();
+    if scale
+        .iter()
+        .any(|(s, o)| !s.is_finite() || *s == 0.0 || !o.is_finite())
+    {
+        return Err(bad("invalid slope/offset in the header".into()));
+    }
+    let len_desc = i32_at(66);
+    if !(0..=1_000_000).contains(&len_desc) {
+        return Err(bad(format!("description length {len_desc}")));
+    }
+    let len_desc = len_desc as usize;
+    let npt = ny * nz + ntwr;
+    let expected = (HEADER + len_desc) as u128 + 6 * npt as u128 * nt as u128;
+    if b.len() as u128 != expected {
+        return Err(bad(format!(
+            "size {} bytes, header implies {expected} ({}); the file is truncated or corrupt",
+            b.len(),
+            if (b.len() as u128) < expected {
+                "truncated"
+            } else {
+                "trailing bytes"
+            }
+        )));
+    }
+    let description = String::from_utf8_lossy(&b[HEADER..HEADER + len_desc]).into_owned();
+    let n = ny * nz;
+    let mut data = vec![0.0_f32; 3 * nt * n];
+    let mut tower = vec![0.0_f32; 3 * nt * ntwr];
+    let mut o = HEADER + len_desc;
+    for t in 0..nt {
+        for iz in 0..nz {
+            for iy in 0..ny {
+                for (c, (s, off)) in scale.iter().enumerate() {
+                    let raw = i16_at(o) as f32;
+                    data[(c * nt + t) * n + iy * nz + iz] = (raw - off) / s;
+                    o += 2;
+                }
+            }
+        }
+        for k in 0..ntwr {
+            for (c, (s, off)) in scale.iter().enumerate() {
+                tower[(c * nt + t) * ntwr + k] = (i16_at(o) as f32 - off) / s;
+                o += 2;
+            }
+        }
+    }
+    let y0 = -0.5 * (ny - 1) as f64 * dy as f64;
+    Ok(BtsField {
+        file_id: id,
+        grid: Grid {
+            y_m: (0..ny).map(|i| y0 + i as f64 * dy as f64).collect(),
+            z_m: (0..nz)
+                .map(|i| z_bot as f64 + i as f64 * dz as f64)
+                .collect(),
+            dt_s: dt as f64,
+            nt,
+        },
+        hub_speed_m_s: u_hub as f64,
+        hub_height_m: hub_ht as f64,
+        description,
+        data,
+        tower,
+        n_tower: ntwr,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> (Grid, Vec<f32>) {
+        let grid = Grid {
+            y_m: vec![-1.5, 0.0, 1.5],
+            z_m: vec![10.0, 12.0],
+            dt_s: 0.25,
+            nt: 4,
+        };
+        let data: Vec<f32> = (0..3 * 4 * 6)
+            .map(|i| 8.0 + ((i * 37) % 23) as f32 * 0.1 - (i / 24) as f32 * 8.0)
+            .collect();
+        (grid, data)
+    }
+
+    #[test]
+    fn round_trip_within_quantisation_and_extremes_survive() {
+        let (grid, data) = sample();
+        let bytes = encode_bts(&grid, &data, 11.0, 11.0, true, "test");
+        // Size = 70 + LenDesc + 6 ny nz nt (reference/wind.md section 5.1).
+        assert_eq!(bytes.len(), 70 + 4 + 6 * 6 * 4);
+        let f = read_bts_bytes(&bytes, "mem").unwrap();
+        assert_eq!(f.file_id, 8);
+        assert_eq!(f.grid.y_m, grid.y_m);
+        assert_eq!(f.grid.z_m, grid.z_m);
+        for c in 0..3 {
+            let s = &data[c * 24..(c + 1) * 24];
+            let (lo, hi) = s
+                .iter()
+                .fold((f32::MAX, f32::MIN), |a, v| (a.0.min(*v), a.1.max(*v)));
+            // Quantisation step (hi - lo) / 65535; rounding error at most half a step (+ f32).
+            let step = (hi - lo) / 65535.0;
+            for (a, b) in s.iter().zip(&f.data[c * 24..(c + 1) * 24]) {
+                assert!((a - b).abs() <= 0.5 * step + 1e-5, "{a} {b}");
+            }
+            // The extremes map to -32768 and +32767 (no wrap-around).
+            let i_max = s.iter().position(|v| *v == hi).unwrap();
+            assert!((f.data[c * 24 + i_max] - hi).abs() <= step);
+        }
+    }
+
+    #[test]
+    fn truncated_or_corrupt_files_are_errors() {
+        let (grid, data) = sample();
+        let bytes = encode_bts(&grid, &data, 11.0, 11.0, false, "x");
+        for cut in [0, 10, 69, 75, bytes.len() - 1] {
+            assert!(read_bts_bytes(&bytes[..cut], "t").is_err(), "cut {cut}");
+        }
+        let mut b = bytes.clone();
+        b[0] = 9;
+        assert!(read_bts_bytes(&b, "t").is_err());
+        let mut b = bytes.clone();
+        b[6..10].copy_from_slice(&(-3i32).to_le_bytes());
+        assert!(read_bts_bytes(&b, "t").is_err());
+        let mut b = bytes.clone();
+        b[66..70].copy_from_slice(&(i32::MAX).to_le_bytes());
+        assert!(read_bts_bytes(&b, "t").is_err());
+        let mut b = bytes;
+        b.push(0);
+        assert!(read_bts_bytes(&b, "t").is_err());
+    }
+}

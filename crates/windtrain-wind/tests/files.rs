@@ -1,0 +1,115 @@
+//! File round trips: `.bts` written then read gives the node totals back within the int16
+//! quantisation; HAWC2 boxes have the layout's byte counts; `.npz` is a valid stored zip.
+
+#![allow(clippy::unwrap_used)]
+
+use windtrain_core::Progress;
+use windtrain_wind::*;
+
+fn field() -> WindField {
+    let cfg = WindConfig {
+        grid_ny: 6,
+        grid_nz: 7,
+        duration_s: 12.8,
+        dt_s: 0.1,
+        ..WindConfig::default()
+    };
+    generate(&cfg, &Progress::new()).unwrap()
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("windtrain-wind-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+#[test]
+fn bts_round_trip_keeps_grid_hub_values_and_velocities() {
+    let f = field();
+    let p = tmp("a.bts");
+    write_bts(&f, &p, true).unwrap();
+    let b = read_bts(&p).unwrap();
+    assert_eq!(b.file_id, 8);
+    assert_eq!(b.grid.nt, f.shape()[1]);
+    for (a, c) in b.grid.y_m.iter().zip(f.y_m()) {
+        assert!((a - c).abs() < 1e-4); // header stores f32 spacing
+    }
+    for (a, c) in b.grid.z_m.iter().zip(f.z_m()) {
+        assert!((a - c).abs() < 1e-4);
+    }
+    assert_eq!(b.hub_speed_m_s, 11.0);
+    assert_eq!(b.hub_height_m, 83.0);
+    assert!(b.description.contains("windtrain-wind"));
+    let (tot, nt) = f.node_totals(false);
+    let n = 6 * 7;
+    for c in 0..3 {
+        let s = &tot[c * nt * n..(c + 1) * nt * n];
+        let (lo, hi) = s
+            .iter()
+            .fold((f32::MAX, f32::MIN), |a, v| (a.0.min(*v), a.1.max(*v)));
+        // Half a quantisation step (range / 65535) plus f32 header rounding.
+        let tol = 0.5 * (hi - lo) / 65535.0 + 1e-4 * hi.abs().max(1.0);
+        for (x, y) in s.iter().zip(&b.data[c * nt * n..(c + 1) * nt * n]) {
+            assert!((x - y).abs() <= tol, "{x} {y}");
+        }
+    }
+    // As an Inflow, the file answers like the field without tower shadow (shadow is not in files).
+    let no_shadow = WindConfig {
+        tower_shadow: false,
+        ..f.config().clone()
+    };
+    let g = generate(&no_shadow, &Progress::new()).unwrap();
+    // At a node and a time step, the only differences are the int16 quantisation (range / 65535
+    // ~ 1e-4 m/s) and f32 header rounding.
+    let (y, z, t) = (g.y_m()[2], g.z_m()[3], 17.0 * g.dt_s());
+    let (va, vb) = (g.velocity(y, z, t), b.velocity(y, z, t));
+    for k in 0..3 {
+        assert!((va[k] - vb[k]).abs() < 1e-3, "{k}: {} {}", va[k], vb[k]);
+    }
+    // Truncating the file on disk is an error, not a panic.
+    let bytes = std::fs::read(&p).unwrap();
+    std::fs::write(&p, &bytes[..bytes.len() - 7]).unwrap();
+    assert!(matches!(read_bts(&p), Err(WindError::Format { .. })));
+}
+
+#[test]
+fn hawc2_and_npz_have_the_documented_layout() {
+    let f = field();
+    let d = tmp("box");
+    write_hawc2(&f, &d).unwrap();
+    let nt = f.shape()[1];
+    for name in ["u.bin", "v.bin", "w.bin"] {
+        assert_eq!(
+            std::fs::metadata(d.join(name)).unwrap().len() as usize,
+            4 * nt * 6 * 7
+        );
+    }
+    // u.bin holds u - U_hub with y reversed: first value is node (iy = ny-1, iz = 0) at t = 0.
+    let u = std::fs::read(d.join("u.bin")).unwrap();
+    let first = f32::from_le_bytes([u[0], u[1], u[2], u[3]]);
+    let (tot, _) = f.node_totals(false);
+    assert!((first - (tot[5 * 7] - 11.0)).abs() < 1e-6);
+    let p = tmp("a.npz");
+    write_any(&f, &p).unwrap();
+    let z = std::fs::read(&p).unwrap();
+    assert_eq!(&z[..4], &0x0403_4b50u32.to_le_bytes());
+    assert!(z.len() > 3 * nt * 42 * 4);
+}
+
+#[test]
+fn mean_flow_only_fields_write_one_step() {
+    let cfg = WindConfig {
+        turbulence: false,
+        grid_ny: 4,
+        grid_nz: 4,
+        ..WindConfig::default()
+    };
+    let f = generate(&cfg, &Progress::new()).unwrap();
+    let p = tmp("m.bts");
+    write_bts(&f, &p, true).unwrap();
+    let b = read_bts(&p).unwrap();
+    assert_eq!(b.grid.nt, 1);
+    // Node (iy 0, iz 0): 11 (z/83)^0.2 exactly up to int16 and f32 rounding.
+    let z0 = f.z_m()[0];
+    assert!((b.data[0] as f64 - 11.0 * (z0 / 83.0).powf(0.2)).abs() < 1e-3);
+}
