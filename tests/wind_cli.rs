@@ -1,0 +1,75 @@
+//! `windtrain wind` end to end: the JSON summary, the written `.bts` read back by the wind crate,
+//! and one-line errors naming the field for bad input.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::process::Command;
+
+fn windtrain() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_windtrain"))
+}
+
+#[test]
+fn wind_json_summary_and_bts_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("f.bts");
+    let out = windtrain()
+        .args(["wind", "--out"])
+        .arg(&out_path)
+        .args([
+            "--grid",
+            "6x5",
+            "--duration-s",
+            "20",
+            "--seed",
+            "3",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["path"], "kronecker");
+    assert_eq!(v["grid"], serde_json::json!([6, 5]));
+    assert_eq!(v["n_steps"], 200);
+    assert!(v["memory_estimate_mib"].as_f64().unwrap() > 0.0);
+    assert!(v["seconds"]["total"].as_f64().is_some());
+    assert!((v["hub"]["mean_m_s"][0].as_f64().unwrap() - 11.0).abs() < 1e-3);
+    let f = windtrain::wind::read_bts(&out_path).unwrap();
+    assert_eq!((f.grid.ny(), f.grid.nz(), f.grid.nt), (6, 5, 200));
+    assert_eq!(f.file_id, 8);
+}
+
+#[test]
+fn wind_bad_input_is_one_line_naming_the_field() {
+    for (args, field) in [
+        (vec!["--grid", "1x32"], "grid_ny"),
+        (vec!["--dt-s", "0"], "dt_s"),
+        (vec!["--duration-s", "-5"], "duration_s"),
+        (
+            vec!["--turbulence-intensity", "-0.1"],
+            "turbulence_intensity",
+        ),
+        (vec!["--shear-exponent", "5"], "shear_exponent"),
+        (
+            vec!["--set", "wind.tower_base_radius_m=4"],
+            "tower_base_radius_m",
+        ),
+        (vec!["--memory-limit-mib", "1"], "MiB"),
+        (vec!["--coherence", "bogus"], "--coherence"),
+    ] {
+        let out = windtrain()
+            .args(["wind", "--out", "/nonexistent/x.bts"])
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(field), "{args:?}: {err}");
+    }
+}
