@@ -28,7 +28,7 @@ pub struct PaperArgs {
     /// Output folder for report.html and summary.json.
     #[arg(long, value_name = "DIR", default_value = "windtrain-paper")]
     out: PathBuf,
-    /// The paper's resolution (7 x 7 stiffness grids, 12 s cases, 6 seeds): much slower.
+    /// Finer and longer: 13 x 13 stiffness grids, 12 s cases, 12 seeds (several minutes on 2 cores).
     #[arg(long)]
     full: bool,
     /// Keep the grid and table cases already in DIR, run the rest.

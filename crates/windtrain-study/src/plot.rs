@@ -330,6 +330,15 @@ fn ramp(t: f64) -> String {
     )
 }
 
+/// Colour-bar end label: enough digits to tell close values apart.
+fn bar_label(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.5}")
+    }
+}
+
 /// Render a heat map as an SVG string, each cell annotated with its value.
 pub fn heat_map(m: &HeatMap) -> String {
     let mut svg = String::new();
@@ -406,10 +415,10 @@ pub fn heat_map(m: &HeatMap) -> String {
         r#"<text x="{:.1}" y="{}" font-size="10">{}</text><text x="{:.1}" y="{}" font-size="10">{}</text>"#,
         bx + 16.0,
         MT + 8.0,
-        fmt_tick(z1),
+        bar_label(z1),
         bx + 16.0,
         MT + ph,
-        fmt_tick(z0)
+        bar_label(z0)
     );
     let _ = write!(
         svg,

@@ -73,8 +73,8 @@ pub struct SweepAxis {
 
 /// Settings of `windtrain paper`: resolution of the paper's analyses (sections 3-4).
 ///
-/// The defaults are sized so the whole report runs in a few minutes on two cores;
-/// [`PaperConfig::full`] gives the paper's resolution.
+/// The defaults (7 x 7 grids, half-decade steps as in the paper's figures, 4 s cases) run the
+/// whole report in well under a minute on two cores; [`PaperConfig::full`] is finer and longer.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PaperConfig {
@@ -107,28 +107,27 @@ impl Default for PaperConfig {
         PaperConfig {
             case_duration_s: 4.0,
             case_transient_s: 1.0,
-            grid_points: 4,
+            grid_points: 7,
             grid_min_n_per_m: 1e6,
             grid_max_n_per_m: 1e9,
             shear_exponents: vec![0.0, 0.1, 0.14, 0.17, 0.22, 0.32],
             tower_top_radii_m: vec![0.6, 0.7, 0.8, 1.0],
             steady_speed_m_s: 11.0,
-            seeds: 3,
-            wind_bins_m_s: vec![4.5, 8.0, 11.0, 15.0, 20.0, 25.0],
+            seeds: 6,
+            wind_bins_m_s: vec![4.5, 6.0, 8.0, 10.0, 11.0, 12.0, 14.0, 17.0, 20.0, 25.0],
             k_gamma: 1.10,
         }
     }
 }
 
 impl PaperConfig {
-    /// The paper's resolution: a 7 x 7 grid (one point per half decade) and longer cases.
+    /// A finer, slower setting: a 13 x 13 grid (quarter decades), 12 s cases, 12 seeds.
     pub fn full() -> Self {
         PaperConfig {
             case_duration_s: 12.0,
             case_transient_s: 2.0,
-            grid_points: 7,
-            seeds: 6,
-            wind_bins_m_s: vec![4.5, 6.0, 8.0, 10.0, 11.0, 12.0, 14.0, 17.0, 20.0, 25.0],
+            grid_points: 13,
+            seeds: 12,
             ..PaperConfig::default()
         }
     }
