@@ -1,10 +1,97 @@
-//! Criterion benches of the aero stage (filled in with the stage; see docs/performance.md).
+//! Criterion benches of the aero stage (figures and peer ratios in docs/performance-aero.md).
+//!
+//! - `steady_point_nrel5mw_tsr7.5`: one operating point, NREL 5 MW, CCBlade's settings (peer:
+//!   CCBlade 2.15 ms per point);
+//! - `table_100_points_nrel5mw`: TSR 2..12 in 100 points at pitch 0 (peer: CCBlade 0.34 s);
+//! - `simulate_10s_dt0.01_*`: 10 s azimuth-resolved at dt 0.01 s through power-law shear 0.2
+//!   (peer: welib unsteady BEM 20.5 s, NREL 5 MW 3 x 19 nodes, Oye dynamic wake on).
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use windtrain_aero::{
+    AeroRunConfig, OperatingPoint, Turbine, linspace, performance_table, simulate, steady_point,
+};
+use windtrain_core::Progress;
+use windtrain_wind::Inflow;
 
-fn placeholder(c: &mut Criterion) {
-    c.bench_function("aero_placeholder", |b| b.iter(|| std::hint::black_box(1.0_f64).sqrt()));
+struct Shear {
+    v: f64,
+    h: f64,
 }
 
-criterion_group!(benches, placeholder);
-criterion_main!(benches);
+impl Inflow for Shear {
+    fn velocity(&self, _y: f64, z: f64, _t: f64) -> [f64; 3] {
+        [self.v * (z.max(1.0) / self.h).powf(0.2), 0.0, 0.0]
+    }
+    fn hub_mean_speed_m_s(&self) -> f64 {
+        self.v
+    }
+}
+
+fn nrel() -> Turbine {
+    let mut t = Turbine::nrel5mw().unwrap();
+    t.cone_rad = 0.0;
+    t.tilt_rad = 0.0;
+    t.rho_kg_m3 = 1.225;
+    t.switches.hub_loss = false;
+    t
+}
+
+fn benches(c: &mut Criterion) {
+    let t = nrel();
+    let op = OperatingPoint::from_tsr(&t, 8.0, 7.5, 0.0);
+    c.bench_function("steady_point_nrel5mw_tsr7.5", |b| {
+        b.iter(|| steady_point(std::hint::black_box(&t), &op).unwrap().cp)
+    });
+    let tsr = linspace(2.0, 12.0, 100);
+    c.bench_function("table_100_points_nrel5mw", |b| {
+        b.iter(|| performance_table(&t, 8.0, &tsr, &[0.0]).unwrap().cp[50][0])
+    });
+    let mut g = c.benchmark_group("simulate_10s_dt0.01");
+    g.sample_size(20);
+    let run = AeroRunConfig {
+        dt_s: 0.01,
+        duration_s: 10.0,
+        ..Default::default()
+    };
+    let dyn_run = AeroRunConfig {
+        dynamic_inflow: true,
+        ..run.clone()
+    };
+    let paper = Turbine::paper().unwrap();
+    let shear_paper = Shear {
+        v: 11.0,
+        h: paper.hub_height_m,
+    };
+    let mut t11 = nrel();
+    t11.rotor_speed_rpm = 11.0;
+    let shear_nrel = Shear {
+        v: 10.0,
+        h: t11.hub_height_m,
+    };
+    g.bench_function("paper_3x19_quasi_steady", |b| {
+        b.iter(|| {
+            simulate(&paper, &shear_paper, &run, &Progress::new())
+                .unwrap()
+                .len()
+        })
+    });
+    g.bench_function("paper_3x19_oye", |b| {
+        b.iter(|| {
+            simulate(&paper, &shear_paper, &dyn_run, &Progress::new())
+                .unwrap()
+                .len()
+        })
+    });
+    g.bench_function("nrel5mw_3x17_oye_11rpm_10mps", |b| {
+        b.iter(|| {
+            simulate(&t11, &shear_nrel, &dyn_run, &Progress::new())
+                .unwrap()
+                .len()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(aero, benches);
+criterion_main!(aero);

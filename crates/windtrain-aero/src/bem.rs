@@ -27,8 +27,9 @@ use crate::Polar;
 const EPS_PHI: f64 = 1e-6;
 /// Brent tolerance on phi, rad (1e-10 rad changes the loads by far less than 1e-8 relative).
 const PHI_TOL: f64 = 1e-10;
-/// Half-width of the warm-start bracket around the previous phi, rad.
-const WARM_HALF_WIDTH: f64 = 0.02;
+/// Half-widths of the brackets tried around the start angle, rad (a time step moves phi by
+/// ~1e-3 rad; a cold start is usually within 0.1 rad of the a = 1/3 guess).
+const WARM_HALF_WIDTHS: [f64; 4] = [3e-4, 3e-3, 3e-2, 1.5e-1];
 /// Velocities below this (m/s) are treated as zero when choosing the branch.
 const V_TINY: f64 = 1e-6;
 
@@ -174,13 +175,18 @@ pub struct ElementSolution {
 pub fn prandtl_loss(c: &RotorConstants, r_m: f64, phi_rad: f64) -> f64 {
     let s = phi_rad.sin().abs();
     let mut f = 1.0;
+    // For x > 40, exp(-x) < 5e-18 and 2/pi acos(exp(-x)) = 1 to double precision: skip it.
     if c.switches.tip_loss {
         let x = c.n_blades / 2.0 * (c.tip_radius_m - r_m) / (r_m * s);
-        f *= 2.0 / PI * (-x).exp().min(1.0).acos();
+        if x < 40.0 {
+            f *= 2.0 / PI * (-x).exp().min(1.0).acos();
+        }
     }
     if c.switches.hub_loss {
         let x = c.n_blades / 2.0 * (r_m - c.hub_radius_m) / (c.hub_radius_m * s);
-        f *= 2.0 / PI * (-x).exp().min(1.0).acos();
+        if x < 40.0 {
+            f *= 2.0 / PI * (-x).exp().min(1.0).acos();
+        }
     }
     f
 }
@@ -376,22 +382,44 @@ pub fn solve_element(
         (-FRAC_PI_4, -EPS_PHI, ElementStatus::PropellerBrake),
         (FRAC_PI_2, PI - EPS_PHI, ElementStatus::HighInflowAngle),
     ];
-    // warm start: a small bracket around the previous phi inside the region that holds it
-    if let Some(p) = phi_prev_rad
-        && p.is_finite()
-    {
-        for &(lo, hi, status) in &regions {
-            if p >= lo && p <= hi {
-                let a = (p - WARM_HALF_WIDTH).max(lo);
-                let b = (p + WARM_HALF_WIDTH).min(hi);
-                let (fa, fb) = (res(a), res(b));
-                if fa.is_finite() && fb.is_finite() && (fa <= 0.0) != (fb <= 0.0) {
-                    let phi = brent(res, a, b, fa, fb);
+    // Start from the previous phi (warm start) or, cold, from the inflow angle with a = 1/3,
+    // a' = 0; look for a sign change in brackets of growing half-width around it, inside the
+    // region that holds it. The residual is increasing through its root in the usual case, so
+    // the side to look at first follows the sign at the start point. If nothing is found, fall
+    // back to the whole regions in CCBlade's order (guaranteed bracket when one exists).
+    let start = match phi_prev_rad {
+        Some(p) if p.is_finite() => p,
+        _ => (e.vx_m_s * (2.0 / 3.0)).atan2(e.vy_m_s),
+    };
+    for &(lo, hi, status) in &regions {
+        if !(start > lo && start < hi) {
+            continue;
+        }
+        let fp = res(start);
+        if !fp.is_finite() {
+            break;
+        }
+        if fp == 0.0 {
+            return finish(c, e, polar, start, status);
+        }
+        for half in WARM_HALF_WIDTHS {
+            let a = (start - half).max(lo);
+            let b = (start + half).min(hi);
+            let sides = if fp < 0.0 { [b, a] } else { [a, b] };
+            for x in sides {
+                let fx = res(x);
+                if fx.is_finite() && (fx <= 0.0) != (fp <= 0.0) {
+                    let (l, r, fl, fr) = if x > start {
+                        (start, x, fp, fx)
+                    } else {
+                        (x, start, fx, fp)
+                    };
+                    let phi = brent(res, l, r, fl, fr);
                     return finish(c, e, polar, phi, status);
                 }
-                break;
             }
         }
+        break;
     }
     for &(lo, hi, status) in &regions {
         let (fa, fb) = (res(lo), res(hi));
@@ -420,7 +448,7 @@ fn finish(
 }
 
 /// Loads of an element for a prescribed induced velocity (dynamic inflow): `wx_m_s` reduces the
-/// axial inflow, `wy_m_s` adds to the tangential inflow.
+/// axial inflow, `wy_m_s` adds to the tangential inflow; `loss_factor` is only reported.
 pub fn loads_with_induced_velocity(
     c: &RotorConstants,
     e: &ElementInput,
@@ -428,6 +456,7 @@ pub fn loads_with_induced_velocity(
     wx_m_s: f64,
     wy_m_s: f64,
     status: ElementStatus,
+    loss_factor: f64,
 ) -> ElementSolution {
     let ux = e.vx_m_s - wx_m_s;
     let uy = e.vy_m_s + wy_m_s;
@@ -443,8 +472,7 @@ pub fn loads_with_induced_velocity(
     } else {
         0.0
     };
-    let f = prandtl_loss(c, e.r_m, phi);
-    loads(c, e, phi, a, ap, cl, cd, f, status)
+    loads(c, e, phi, a, ap, cl, cd, loss_factor, status)
 }
 
 #[cfg(test)]

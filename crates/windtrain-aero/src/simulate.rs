@@ -200,12 +200,21 @@ pub fn simulate(
     let rtip = turbine.tip_radius_m;
     let tau1_base = 1.1 * rtip / u0;
     let mut positions = vec![[0.0f64; 2]; nb * ne];
+    let mut decay2 = vec![0.0f64; ne];
+    let consts = turbine.constants();
 
     for k in 0..n_steps {
         let t = run.start_time_s + k as f64 * run.dt_s;
         let psi1 = psi0 + omega * (k as f64 * run.dt_s);
         let tau1 = tau1_base / (1.0 - 1.3 * a_mean_prev.clamp(0.0, 0.5));
         let dyn_on = run.dynamic_inflow && k > 0;
+        let e1 = (-run.dt_s / tau1).exp();
+        if dyn_on {
+            for (i, d) in decay2.iter_mut().enumerate() {
+                let x = turbine.blade.r_m[i] / rtip;
+                *d = (-run.dt_s / ((0.39 - 0.26 * x * x) * tau1)).exp();
+            }
+        }
         let mut force = [0.0f64; 3];
         let mut moment = [0.0f64; 3];
         let mut counts = crate::StatusCounts::default();
@@ -254,9 +263,7 @@ pub fn simulate(
                         wd[i] = qs;
                         return s;
                     }
-                    let x = turbine.blade.r_m[i] / rtip;
-                    let tau2 = (0.39 - 0.26 * x * x) * tau1;
-                    let (e1, e2) = ((-run.dt_s / tau1).exp(), (-run.dt_s / tau2).exp());
+                    let e2 = decay2[i];
                     for c in 0..2 {
                         let h = qs[c] + OYE_K * tau1 * (qs[c] - qs_p[i][c]) / run.dt_s;
                         wi[i][c] = h + (wi[i][c] - h) * e1;
@@ -264,12 +271,13 @@ pub fn simulate(
                     }
                     qs_p[i] = qs;
                     loads_with_induced_velocity(
-                        &turbine.constants(),
+                        &consts,
                         input,
                         turbine.blade.polar(i),
                         wd[i][0],
                         wd[i][1],
                         s.status,
+                        s.loss_factor,
                     )
                 },
             )?;
