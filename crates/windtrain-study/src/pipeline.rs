@@ -175,19 +175,16 @@ pub fn gear_stage(
             other => StudyError::Gear(other.to_string()),
         },
     )?;
-    gear_series(&cfg.gearbox, run)
+    gear_series(&model.layout, run)
 }
 
 /// Sort the gear run's mesh lists into sides, mesh types and planets, and pick the central
 /// members' axial and torsional displacements.
 fn gear_series(
-    gearbox: &windtrain_gear::GearboxConfig,
+    layout: &windtrain_gear::Layout,
     run: windtrain_gear::GearRun,
 ) -> Result<GearSeries, StudyError> {
-    use windtrain_gear::{Layout, MeshKind, Side};
-    let layout = Layout {
-        planets: gearbox.planet_count,
-    };
+    use windtrain_gear::{MeshKind, Side};
     let pick =
         |src: &[Vec<f64>], mesh: MeshKind, side: Side| -> Result<Vec<Vec<f64>>, StudyError> {
             (0..layout.planets)
