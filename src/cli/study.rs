@@ -18,6 +18,9 @@ pub struct RunArgs {
     /// With a `study.sweep` in the scenario: keep the cases already in DIR/cases, run the rest.
     #[arg(long)]
     resume: bool,
+    /// Also write the wind field as DIR/wind.bts (TurbSim format, m/s; turbulence + shear).
+    #[arg(long)]
+    bts: bool,
     #[command(flatten)]
     common: Common,
 }
@@ -89,7 +92,16 @@ pub fn run(mut a: RunArgs) -> CliResult {
         .common
         .run_with_progress("run", |p| windtrain_study::run_scenario(&scenario, p))
         .map_err(failed)?;
-    let files = windtrain_study::write_run(&result, &out).map_err(failed)?;
+    let mut files = windtrain_study::write_run(&result, &out).map_err(failed)?;
+    if a.bts {
+        let p = out.join("wind.bts");
+        a.common
+            .run_with_progress("wind.bts", |pr| {
+                windtrain_study::write_wind_bts(&scenario, &p, pr)
+            })
+            .map_err(failed)?;
+        files.push(p);
+    }
     let ls = &result.load_sharing;
     let summary = windtrain_study::RunSummary::of(&result).map_err(failed)?;
     let text = format!(

@@ -147,6 +147,26 @@ pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, StudyError> 
     Ok(files)
 }
 
+/// Write the scenario's wind field as a TurbSim `.bts` file (ID 8, periodic): the field is
+/// generated again from the same configuration and seed, so it is the one the run used. The
+/// `.bts` holds turbulence plus shear; the tower shadow is not part of the format (AeroDyn
+/// applies its own).
+pub fn write_wind_bts(
+    scenario: &Scenario,
+    path: &Path,
+    progress: &Progress,
+) -> Result<(), StudyError> {
+    let cfg = scenario.stage_configs()?;
+    let field = windtrain_wind::generate(&cfg.wind, progress)
+        .map_err(|e| StudyError::Wind(e.to_string()))?;
+    if let Some(dir) = path.parent()
+        && !dir.as_os_str().is_empty()
+    {
+        std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+    }
+    windtrain_wind::write_bts(&field, path, true).map_err(|e| StudyError::Wind(e.to_string()))
+}
+
 /// One case of a scenario sweep (`study.sweep`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepRow {
