@@ -208,6 +208,7 @@ pub fn axial_induction(k: f64, f: f64, high_induction: bool) -> f64 {
     }
 }
 
+#[derive(Clone, Copy)]
 struct Eval {
     residual: f64,
     a: f64,
@@ -376,7 +377,20 @@ pub fn solve_element(
     if e.vx_m_s <= V_TINY || e.vy_m_s <= V_TINY {
         return no_induction(c, e, polar, ElementStatus::NoInduction);
     }
-    let res = |phi: f64| evaluate(c, e, polar, phi).residual;
+    // the last evaluation is kept so that the root's loads need no extra evaluation
+    let last = std::cell::Cell::new((f64::NAN, None::<Eval>));
+    let res = |phi: f64| {
+        let ev = evaluate(c, e, polar, phi);
+        last.set((phi, Some(ev)));
+        ev.residual
+    };
+    let finish = |phi: f64, status: ElementStatus| {
+        let ev = match last.get() {
+            (p, Some(ev)) if p == phi => ev,
+            _ => evaluate(c, e, polar, phi),
+        };
+        finish_with(c, e, polar, phi, ev, status)
+    };
     let regions = [
         (EPS_PHI, FRAC_PI_2, ElementStatus::Converged),
         (-FRAC_PI_4, -EPS_PHI, ElementStatus::PropellerBrake),
@@ -400,7 +414,7 @@ pub fn solve_element(
             break;
         }
         if fp == 0.0 {
-            return finish(c, e, polar, start, status);
+            return finish(start, status);
         }
         for half in WARM_HALF_WIDTHS {
             let a = (start - half).max(lo);
@@ -415,7 +429,7 @@ pub fn solve_element(
                         (x, start, fx, fp)
                     };
                     let phi = brent(res, l, r, fl, fr);
-                    return finish(c, e, polar, phi, status);
+                    return finish(phi, status);
                 }
             }
         }
@@ -425,20 +439,20 @@ pub fn solve_element(
         let (fa, fb) = (res(lo), res(hi));
         if fa.is_finite() && fb.is_finite() && (fa <= 0.0) != (fb <= 0.0) {
             let phi = brent(res, lo, hi, fa, fb);
-            return finish(c, e, polar, phi, status);
+            return finish(phi, status);
         }
     }
     no_induction(c, e, polar, ElementStatus::NoValidPhi)
 }
 
-fn finish(
+fn finish_with(
     c: &RotorConstants,
     e: &ElementInput,
     polar: &Polar,
     phi: f64,
+    ev: Eval,
     status: ElementStatus,
 ) -> ElementSolution {
-    let ev = evaluate(c, e, polar, phi);
     let s = loads(c, e, phi, ev.a, ev.a_prime, ev.cl, ev.cd, ev.f, status);
     if s.fn_n_per_m.is_finite() && s.ft_n_per_m.is_finite() {
         s
