@@ -31,7 +31,6 @@ fn main() -> Result<(), windtrain_aero::AeroError> {
     let n = 2000;
     let t0 = Instant::now();
     let mut acc = 0.0;
-    #[allow(unused_assignments)]
     for _ in 0..n {
         acc += steady_point(&t, &op)?.cp;
     }
@@ -69,6 +68,7 @@ fn main() -> Result<(), windtrain_aero::AeroError> {
             t0.elapsed().as_secs_f64() / 10.0 * 1e3
         );
     }
+    println!("checksum {acc:.3}");
     Ok(())
 }
 
