@@ -441,6 +441,42 @@ fn embeddings(ny: usize, nz: usize) -> Vec<Embedding> {
         .collect()
 }
 
+fn make_setup(cfg: &WindConfig, grid: &Grid) -> Setup {
+    let (ny, nz) = (grid.ny(), grid.nz());
+    let nt = cfg.n_steps();
+    let path = choose_path(cfg);
+    Setup {
+        spectra: Spectra::new(cfg),
+        coherence: Coherence::new(cfg.coherence, cfg.mean_speed_m_s, cfg.hub_height_m),
+        ny,
+        nz,
+        dy: cfg.grid_width_m / (ny - 1) as f64,
+        dz: cfg.grid_height_m / (nz - 1) as f64,
+        z: grid.z_m.clone(),
+        y: grid.y_m.clone(),
+        df: 1.0 / (nt as f64 * cfg.dt_s),
+        floor: cfg.coherence_floor,
+        seed: cfg.seed,
+        path,
+        embeddings: if path == Path::Circulant {
+            embeddings(ny, nz)
+        } else {
+            Vec::new()
+        },
+    }
+}
+
+/// Diagnostic for benches: the Fourier coefficients of frequency line `k` (f = k / duration) of
+/// `cfg`'s field, `[u (N), v (N), w (N)]` per grid point, as `generate` computes them.
+pub fn synthesise_line(cfg: &WindConfig, k: usize) -> Result<Vec<Complex32>, WindError> {
+    cfg.validate()?;
+    let grid = grid_of(cfg);
+    let setup = make_setup(cfg, &grid);
+    let mut out = vec![Complex32::new(0.0, 0.0); 3 * grid.ny() * grid.nz()];
+    setup.line(k.max(1), &mut out)?;
+    Ok(out)
+}
+
 /// Generate the wind field of `cfg`: turbulence (if switched on) on the grid plus the analytic
 /// mean flow. With `turbulence = false` this is instant and the field is pure mean flow.
 pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, WindError> {
@@ -473,23 +509,8 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
     let kmax = k_max(nt);
     let df = 1.0 / (nt as f64 * cfg.dt_s);
     let path = choose_path(cfg);
-    let mut setup = Setup {
-        spectra,
-        coherence: Coherence::new(cfg.coherence, cfg.mean_speed_m_s, cfg.hub_height_m),
-        ny,
-        nz,
-        dy: cfg.grid_width_m / (ny - 1) as f64,
-        dz: cfg.grid_height_m / (nz - 1) as f64,
-        z: grid.z_m.clone(),
-        y: grid.y_m.clone(),
-        df,
-        floor: cfg.coherence_floor,
-        seed: cfg.seed,
-        path,
-        embeddings: Vec::new(),
-    };
+    let setup = make_setup(cfg, &grid);
     if path == Path::Circulant {
-        setup.embeddings = embeddings(ny, nz);
         report.circulant_embedding = [setup.embeddings[0].my, setup.embeddings[0].mz];
     }
     report.path = path.name().into();
