@@ -22,6 +22,19 @@ pub enum MeshStiffnessModel {
     Iso6336B,
 }
 
+/// Boundary condition at the input and output shafts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoundaryCondition {
+    /// (a) The paper's: input torque on the carrier, balancing torque T / i on the sun, rigid-body
+    /// rotation removed.
+    #[default]
+    Paper,
+    /// (b) Physical drivetrain: rotor inertia on a low-speed shaft to the carrier, generator
+    /// inertia on a high-speed shaft to the sun, generator torque T_ref + D * (speed deviation).
+    Drivetrain,
+}
+
 /// Time variation of the mesh stiffness (the paper: constant).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
@@ -130,6 +143,23 @@ pub struct GearboxConfig {
     /// Backlash in m along the line of action (with `contact_loss`: width of the zero-force band
     /// before back-flank contact).
     pub backlash_m: f64,
+    /// Boundary condition: "paper" (a) or "drivetrain" (b).
+    pub boundary_condition: BoundaryCondition,
+    /// (b) Rotor polar inertia in kg m^2 (not in the paper: 3.0e6, a 77.5 m 1.5 MW rotor).
+    pub rotor_inertia_kg_m2: f64,
+    /// (b) Low-speed shaft torsional stiffness rotor-carrier in N m/rad (5.6e9).
+    pub low_speed_shaft_n_m_per_rad: f64,
+    /// (b) Generator side inertia referred to the sun shaft in kg m^2 (1.25e4).
+    pub generator_inertia_kg_m2: f64,
+    /// (b) Sun output shaft torsional stiffness sun-generator in N m/rad (1e7).
+    pub high_speed_shaft_n_m_per_rad: f64,
+    /// (b) Shaft damping as C = this * K for both shafts, in s (1e-4; 0.002 s as for the supports
+    /// would put a -3e5 1/s eigenvalue on the light carrier and cut the stable step tenfold).
+    pub shaft_damping_s: f64,
+    /// (b) Generator torque slope against speed deviation at the sun shaft, N m s/rad (1e5).
+    pub generator_damping_n_m_s_per_rad: f64,
+    /// (b) Generator reference torque T_ref at the sun shaft in N m; unset = mean input torque / i.
+    pub generator_torque_n_m: Option<f64>,
     /// Nominal input power in W (Table 2: 1500 kW).
     pub input_power_w: f64,
     /// Carrier (rotor) speed in rpm (paper: 11).
@@ -184,6 +214,14 @@ impl Default for GearboxConfig {
             mesh_stiffness_variation: MeshStiffnessVariation::Constant,
             contact_loss: false,
             backlash_m: 1e-4,
+            boundary_condition: BoundaryCondition::Paper,
+            rotor_inertia_kg_m2: 3.0e6,
+            low_speed_shaft_n_m_per_rad: 5.6e9,
+            generator_inertia_kg_m2: 1.25e4,
+            high_speed_shaft_n_m_per_rad: 1e7,
+            shaft_damping_s: 1e-4,
+            generator_damping_n_m_s_per_rad: 1e5,
+            generator_torque_n_m: None,
             input_power_w: 1.5e6,
             carrier_speed_rpm: 11.0,
         }
@@ -408,6 +446,37 @@ impl Validate for GearboxConfig {
             )?;
         }
         in_range("backlash_m", self.backlash_m, 0.0, 0.01, "m")?;
+        positive("rotor_inertia_kg_m2", self.rotor_inertia_kg_m2, "kg m^2")?;
+        positive(
+            "low_speed_shaft_n_m_per_rad",
+            self.low_speed_shaft_n_m_per_rad,
+            "N m/rad",
+        )?;
+        positive(
+            "generator_inertia_kg_m2",
+            self.generator_inertia_kg_m2,
+            "kg m^2",
+        )?;
+        positive(
+            "high_speed_shaft_n_m_per_rad",
+            self.high_speed_shaft_n_m_per_rad,
+            "N m/rad",
+        )?;
+        in_range("shaft_damping_s", self.shaft_damping_s, 0.0, 0.1, "s")?;
+        non_negative(
+            "generator_damping_n_m_s_per_rad",
+            self.generator_damping_n_m_s_per_rad,
+            "N m s/rad",
+        )?;
+        if let Some(t) = self.generator_torque_n_m
+            && !t.is_finite()
+        {
+            return Err(ConfigError::out_of_range(
+                "generator_torque_n_m",
+                t,
+                "finite N m",
+            ));
+        }
         non_negative("input_power_w", self.input_power_w, "W")?;
         positive("carrier_speed_rpm", self.carrier_speed_rpm, "rpm")?;
         Ok(())

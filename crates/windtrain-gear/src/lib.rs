@@ -22,7 +22,9 @@ pub mod modes;
 pub mod simulate;
 pub mod statics;
 
-pub use config::{GearSimConfig, GearboxConfig, MeshStiffnessModel, MeshStiffnessVariation};
+pub use config::{
+    BoundaryCondition, GearSimConfig, GearboxConfig, MeshStiffnessModel, MeshStiffnessVariation,
+};
 pub use geometry::Geometry;
 pub use loadsharing::GlobalLoadSharing;
 pub use model::{GearModel, Layout, MeshKind, Side};

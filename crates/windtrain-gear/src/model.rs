@@ -14,7 +14,7 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 
 use crate::GearError;
-use crate::config::{GearboxConfig, MeshStiffnessModel, MeshStiffnessVariation};
+use crate::config::{BoundaryCondition, GearboxConfig, MeshStiffnessModel, MeshStiffnessVariation};
 use crate::geometry::Geometry;
 use crate::iso6336::{IsoPair, IsoStiffness, iso6336_b};
 
@@ -77,6 +77,8 @@ impl MeshKind {
 pub struct Layout {
     /// Number of planets N.
     pub planets: usize,
+    /// Boundary condition (b): rotor and generator DOFs after the carrier.
+    pub drivetrain: bool,
 }
 
 impl Layout {
@@ -96,9 +98,17 @@ impl Layout {
     pub fn carrier(&self) -> usize {
         8 + 8 * self.planets + 8
     }
-    /// Total DOFs 8N + 20.
-    pub fn dofs(&self) -> usize {
+    /// Rotor rotation DOF (boundary condition (b) only).
+    pub fn rotor(&self) -> usize {
         8 * self.planets + 20
+    }
+    /// Generator rotation DOF (boundary condition (b) only).
+    pub fn generator(&self) -> usize {
+        8 * self.planets + 21
+    }
+    /// Total DOFs 8N + 20 (+ 2 with the drivetrain).
+    pub fn dofs(&self) -> usize {
+        8 * self.planets + if self.drivetrain { 22 } else { 20 }
     }
     /// Index of a (mesh, side, planet) in the mesh lists: ((mesh * 2) + side) * N + planet.
     pub fn mesh_index(&self, mesh: MeshKind, side: Side, planet: usize) -> usize {
@@ -130,6 +140,10 @@ impl Layout {
         }
         for c in ["x", "y", "z", "theta"] {
             v.push(format!("carrier_{c}"));
+        }
+        if self.drivetrain {
+            v.push("rotor_theta".into());
+            v.push("generator_theta".into());
         }
         v
     }
@@ -247,7 +261,11 @@ impl GearModel {
         let c = config;
         let g = Geometry::new(c);
         let n_pl = c.planet_count;
-        let lay = Layout { planets: n_pl };
+        let drivetrain = c.boundary_condition == BoundaryCondition::Drivetrain;
+        let lay = Layout {
+            planets: n_pl,
+            drivetrain,
+        };
         let n = lay.dofs();
         let psi = c.planet_angles_rad();
         let eta_c = c.support_damping_s;
@@ -338,6 +356,10 @@ impl GearModel {
         mass[ic + 1] = c.carrier_mass_kg;
         mass[ic + 2] = c.carrier_mass_kg;
         mass[ic + 3] = c.carrier_inertia_kg_m2;
+        if drivetrain {
+            mass[lay.rotor()] = c.rotor_inertia_kg_m2;
+            mass[lay.generator()] = c.generator_inertia_kg_m2;
+        }
 
         // Supports to ground (diagonal).
         let mut diag_k = vec![0.0; n];
@@ -351,7 +373,11 @@ impl GearModel {
         for j in 0..3 {
             diag_k[ic + j] = c.carrier_support_n_per_m;
         }
-        let diag_c: Vec<f64> = diag_k.iter().map(|k| eta_c * k).collect();
+        let mut diag_c: Vec<f64> = diag_k.iter().map(|k| eta_c * k).collect();
+        if drivetrain {
+            // Generator torque law T_g = T_ref + D * (generator speed deviation).
+            diag_c[lay.generator()] = c.generator_damping_n_m_s_per_rad;
+        }
 
         // L/R couplings (axial, and torsional at the base circle, eq. 8) and planet bearings.
         let mut springs = Vec::new();
@@ -382,6 +408,25 @@ impl GearModel {
                 rbp,
                 c.planet_coupling_n_per_m,
             );
+        }
+        if drivetrain {
+            let eta_s = c.shaft_damping_s;
+            let kl = c.low_speed_shaft_n_m_per_rad;
+            springs.push(Spring::new(
+                &[(lay.rotor(), 1.0), (ic + 3, -1.0)],
+                kl,
+                eta_s * kl,
+            ));
+            let kh = c.high_speed_shaft_n_m_per_rad;
+            springs.push(Spring::new(
+                &[
+                    (lay.generator(), 1.0),
+                    (lay.sun(Side::Left) + 3, -0.5),
+                    (lay.sun(Side::Right) + 3, -0.5),
+                ],
+                kh,
+                eta_s * kh,
+            ));
         }
         let kp = c.planet_support_n_per_m;
         let mut bearing = Vec::with_capacity(6 * n_pl);
@@ -544,6 +589,10 @@ impl GearModel {
         // Rigid-body rotation (ring held): carrier 1 rad, sun i rad, planets roll.
         let mut rigid = vec![0.0; n];
         rigid[ic + 3] = 1.0;
+        if drivetrain {
+            rigid[lay.rotor()] = 1.0;
+            rigid[lay.generator()] = 2.0 * rc * alpha.cos() / rbs;
+        }
         for s in Side::BOTH {
             rigid[lay.sun(s) + 3] = 2.0 * rc * alpha.cos() / rbs;
             for p in 0..n_pl {
@@ -642,10 +691,22 @@ impl GearModel {
     /// -t / i on the sun, split equally between its halves (boundary condition (a)).
     pub(crate) fn load_vector(&self, t: f64, out: &mut [f64]) {
         out.iter_mut().for_each(|x| *x = 0.0);
-        out[self.layout.carrier() + 3] = t;
-        let ts = -t / self.geometry.ratio / 2.0;
-        out[self.layout.sun(Side::Left) + 3] = ts;
-        out[self.layout.sun(Side::Right) + 3] = ts;
+        self.add_load(t, t / self.geometry.ratio, out);
+    }
+
+    /// Add the input torque `t_in` and the output (balancing or generator reference) torque
+    /// `t_out` (both N m, `t_out` as a magnitude at the sun shaft) to `out`.
+    #[inline]
+    pub(crate) fn add_load(&self, t_in: f64, t_out: f64, out: &mut [f64]) {
+        let lay = &self.layout;
+        if lay.drivetrain {
+            out[lay.rotor()] += t_in;
+            out[lay.generator()] -= t_out;
+        } else {
+            out[lay.carrier() + 3] += t_in;
+            out[lay.sun(Side::Left) + 3] -= 0.5 * t_out;
+            out[lay.sun(Side::Right) + 3] -= 0.5 * t_out;
+        }
     }
 
     /// Transmission error of mesh `j` and its time derivative at time `t`, from precomputed

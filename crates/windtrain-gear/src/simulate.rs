@@ -232,6 +232,8 @@ struct Rhs<'a> {
     cs: Vec<(f64, f64)>,
     /// No stiffness wave and no contact loss: the plain linear force.
     linear: bool,
+    /// Generator reference torque at the sun shaft (drivetrain), N m; None = T(t) / i.
+    t_gen: Option<f64>,
 }
 
 impl Rhs<'_> {
@@ -241,11 +243,11 @@ impl Rhs<'_> {
         for i in 0..a.len() {
             a[i] = -(m.diag_k[i] * q[i] + m.diag_c[i] * v[i]);
         }
-        let lay = &m.layout;
-        a[lay.carrier() + 3] += torque;
-        let ts = -torque / m.geometry.ratio / 2.0;
-        a[lay.sun(crate::Side::Left) + 3] += ts;
-        a[lay.sun(crate::Side::Right) + 3] += ts;
+        let t_out = match self.t_gen {
+            Some(tg) => tg,
+            None => torque / m.geometry.ratio,
+        };
+        m.add_load(torque, t_out, a);
         for s in &m.springs {
             let mut d = -s.offset;
             let mut dd = 0.0;
@@ -293,6 +295,19 @@ impl Rhs<'_> {
             out[jm] = m.mesh_force_law(jm, s.project(q) - e, s.project(v) - de, cycles);
         }
     }
+}
+
+/// Time average of the series over its span (the single value for a constant).
+fn series_mean(s: &TorqueSeries) -> f64 {
+    let n = s.time_s.len();
+    if n == 1 {
+        return s.torque_n_m[0];
+    }
+    let mut acc = 0.0;
+    for i in 1..n {
+        acc += 0.5 * (s.torque_n_m[i] + s.torque_n_m[i - 1]) * (s.time_s[i] - s.time_s[i - 1]);
+    }
+    acc / (s.time_s[n - 1] - s.time_s[0])
 }
 
 /// x -= r (r^T M x) / (r^T M r).
@@ -369,6 +384,16 @@ fn run(
         minv: model.mass.iter().map(|m| 1.0 / m).collect(),
         cs: vec![(0.0, 0.0); nh],
         linear: model.peak_stiffness_factor() == 1.0 && !model.config.contact_loss,
+        t_gen: if model.layout.drivetrain {
+            Some(
+                model
+                    .config
+                    .generator_torque_n_m
+                    .unwrap_or(series_mean(torque) / model.geometry.ratio),
+            )
+        } else {
+            None
+        },
     };
     let (mut q, mut v) = match initial {
         Some((q0, v0)) => {
@@ -476,8 +501,12 @@ fn run(
         }
         // Remove the rigid-body component that round-off feeds (boundary condition (a) leaves the
         // rotation free; r.F = 0 and C r = 0 hold only to rounding).
+        // With the drivetrain the rigid rotation is physical but its angle is a gauge (no force
+        // depends on it): remove the angle only and keep the speed deviation.
         remove_rigid(&model.rigid_mode, &model.mass, &mut q, rmr);
-        remove_rigid(&model.rigid_mode, &model.mass, &mut v, rmr);
+        if !model.layout.drivetrain {
+            remove_rigid(&model.rigid_mode, &model.mass, &mut v, rmr);
+        }
         let t = (o + 1) as f64 * dt_out;
         let qm = q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if !qm.is_finite() || v.iter().any(|x| !x.is_finite()) || qm > bound {
@@ -547,6 +576,7 @@ mod tests {
             minv: m.mass.iter().map(|x| 1.0 / x).collect(),
             cs: vec![(0.0, 0.0); m.harmonics()],
             linear: true,
+            t_gen: None,
         };
         let mut a = vec![0.0; n];
         rhs.accel(t, 1e6, &q, &v, &mut a);

@@ -212,7 +212,10 @@ fn mode_multiplicities_follow_cyclic_symmetry() {
                 .all(|m| m.multiplicity == n - 3)
         );
         // Planet modes leave the central members still.
-        let lay = Layout { planets: n };
+        let lay = Layout {
+            planets: n,
+            drivetrain: false,
+        };
         for m in modes.iter().filter(|m| m.class == ModeClass::Planet) {
             let central: f64 = (0..8)
                 .chain(lay.ring(Side::Left)..lay.dofs())
@@ -597,4 +600,80 @@ fn bad_inputs_are_typed_errors() {
     )
     .unwrap_err();
     assert!(matches!(e, GearError::Cancelled(_)));
+}
+
+#[test]
+fn drivetrain_boundary_condition() {
+    let c = GearboxConfig {
+        boundary_condition: BoundaryCondition::Drivetrain,
+        ..clean()
+    };
+    let m = GearModel::new(&c).unwrap();
+    assert_eq!(m.dofs(), 46);
+    // Statics: the same sharing and torque balance as the paper's condition.
+    let s = m.static_solution(T_NOM).unwrap();
+    assert!(s.sl.iter().all(|v| (v - 1.0).abs() < 1e-9));
+    let g = &m.geometry;
+    let sum_sp: f64 = (0..m.layout.planets)
+        .flat_map(|p| Side::BOTH.map(|sd| (p, sd)))
+        .map(|(p, sd)| s.mesh_force_n[m.layout.mesh_index(MeshKind::SunPlanet, sd, p)])
+        .sum();
+    let want = T_NOM / g.ratio / (g.sun_base_radius_m * g.base_helix_angle_rad.cos());
+    assert!((sum_sp / want - 1.0).abs() < 1e-9);
+    // Modes: rotor and generator add two k = 0 (rotational) DOFs: 20 simple + 13 double.
+    let modes = m.modes().unwrap();
+    let (rot, tr, pl, pairs) = class_counts(&modes);
+    assert_eq!((rot, tr, pl, pairs), (20, 26, 0, 13));
+    // Dynamics: input 10 % above the generator reference. In steady state every member turns at
+    // the same extra speed and the generator law absorbs the excess: r^T C r w = D i^2 w = dT,
+    // so the rigid-body speed (carrier units) tends to dT / (D i^2). D = 1e6 N m s/rad gives a
+    // speed time constant r^T M r / (D i^2) of 0.1 s, but the generator law also damps the
+    // 4.5 Hz generator-shaft mode, which exchanges speed with the rigid rotation and decays by
+    // about 3 per 2 s (measured: +0.47 % at 2 s, +0.15 % at 4 s); 8 s leaves under 0.03 %.
+    let dt = 0.1 * T_NOM;
+    let c2 = GearboxConfig {
+        generator_torque_n_m: Some(T_NOM / g.ratio),
+        generator_damping_n_m_s_per_rad: 1e6,
+        ..c
+    };
+    let m2 = GearModel::new(&c2).unwrap();
+    let sim = GearSimConfig {
+        duration_s: 8.0,
+        transient_s: 7.0,
+        output_rate_hz: 200.0,
+        ..Default::default()
+    };
+    let r = simulate(
+        &m2,
+        &TorqueSeries::constant(T_NOM + dt),
+        &sim,
+        &Progress::new(),
+    )
+    .unwrap();
+    let rig = m2.rigid_body_mode();
+    let mass = m2.mass_diagonal();
+    let rmr: f64 = rig.iter().zip(mass).map(|(r, m)| r * r * m).sum();
+    let w: f64 = rig
+        .iter()
+        .zip(mass)
+        .zip(&r.final_velocity)
+        .map(|((r, m), v)| r * m * v)
+        .sum::<f64>()
+        / rmr;
+    let d_i2 = c2.generator_damping_n_m_s_per_rad * g.ratio * g.ratio;
+    assert!(rmr / d_i2 < 0.11);
+    let want_w = dt / d_i2;
+    // Remaining transient after 8 s: 1e-3.
+    assert!((w / want_w - 1.0).abs() < 1e-3, "{w} vs {want_w}");
+    // And the sun-mesh torque carries the full input torque again.
+    let last = r.time_s.len() - 1;
+    let sum_dyn: f64 = (0..m2.layout.planets)
+        .flat_map(|p| Side::BOTH.map(|sd| (p, sd)))
+        .map(|(p, sd)| r.mesh_force_n[m2.layout.mesh_index(MeshKind::SunPlanet, sd, p)][last])
+        .sum();
+    let want_f = (T_NOM + dt) / g.ratio / (g.sun_base_radius_m * g.base_helix_angle_rad.cos());
+    assert!(
+        (sum_dyn / want_f - 1.0).abs() < 1e-3,
+        "{sum_dyn} vs {want_f}"
+    );
 }
