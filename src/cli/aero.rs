@@ -188,6 +188,9 @@ fn aero_err(e: windtrain_aero::AeroError) -> CliError {
 #[derive(Serialize)]
 struct ElementsOut {
     r_m: Vec<f64>,
+    chord_m: Vec<f64>,
+    twist_rad: Vec<f64>,
+    polar: Vec<String>,
     alpha_rad: Vec<f64>,
     phi_rad: Vec<f64>,
     a: Vec<f64>,
@@ -245,6 +248,11 @@ pub fn run_rotor(a: RotorArgs) -> CliResult {
     let s: SteadyPoint = steady_point(&t, &op).map_err(aero_err)?;
     let elements = a.elements.then(|| ElementsOut {
         r_m: s.r_m.clone(),
+        chord_m: t.blade.chord_m.clone(),
+        twist_rad: t.blade.twist_rad.clone(),
+        polar: (0..t.blade.len())
+            .map(|i| t.blade.polar(i).name.clone())
+            .collect(),
         alpha_rad: s.elements.iter().map(|e| e.alpha_rad).collect(),
         phi_rad: s.elements.iter().map(|e| e.phi_rad).collect(),
         a: s.elements.iter().map(|e| e.a).collect(),

@@ -70,3 +70,44 @@ fn cp_ct_cq_match_ccblade() {
         assert_eq!(s.status.fallback, 0);
     }
 }
+
+const PAPER_JSON: &str = include_str!("../../../scripts/peers/aero/ccblade_paper.json");
+
+#[test]
+fn paper_rotor_matches_ccblade() {
+    // CCBlade run on the exported paper blade with the same predicted polars (linear),
+    // tip and hub loss on: scripts/peers/aero/ccblade_paper.{py,json}.
+    let r: serde_json::Value = serde_json::from_str(PAPER_JSON).unwrap();
+    let col = |k: &str| -> Vec<f64> {
+        r[k].as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    let t = Turbine::paper().unwrap();
+    let (v, p, q, th) = (
+        col("wind_speed_m_s"),
+        col("power_w"),
+        col("torque_n_m"),
+        col("thrust_n"),
+    );
+    for i in 0..v.len() {
+        let op = OperatingPoint {
+            wind_speed_m_s: v[i],
+            rotor_speed_rpm: 11.0,
+            pitch_rad: 0.0,
+        };
+        let s = steady_point(&t, &op).unwrap();
+        // same equations, same data: only the root tolerance differs (1e-5 relative is loose)
+        assert!(
+            (s.power_w - p[i]).abs() < 1e-5 * p[i],
+            "V {}: {} vs {}",
+            v[i],
+            s.power_w,
+            p[i]
+        );
+        assert!((s.torque_n_m - q[i]).abs() < 1e-5 * q[i]);
+        assert!((s.thrust_n - th[i]).abs() < 1e-5 * th[i]);
+    }
+}
