@@ -94,6 +94,9 @@ impl Interp<'_> {
     }
 }
 
+/// Most output samples one run may keep (about 3.4 GB for the 44-DOF model).
+pub const MAX_OUTPUT_SAMPLES: usize = 5_000_000;
+
 /// RK4 stability limit of a model.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StepLimit {
@@ -375,6 +378,16 @@ fn run(
     let per_out = ((dt_out / target) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
     let h = dt_out / per_out as f64;
     let n_out = (sim.duration_s * sim.output_rate_hz).round().max(1.0) as usize;
+    if n_out > MAX_OUTPUT_SAMPLES {
+        return Err(GearError::Config(
+            windtrain_core::ConfigError::inconsistent(
+                &["duration_s", "output_rate_hz"],
+                format!(
+                    "{n_out} output samples exceed the limit of {MAX_OUTPUT_SAMPLES} (memory); lower output_rate_hz or split the run"
+                ),
+            ),
+        ));
+    }
     progress.set_total(n_out as u64);
 
     let mut interp = Interp { s: torque, i: 0 };
@@ -418,8 +431,14 @@ fn run(
         .iter()
         .map(|m| m.te.iter().map(|(a, b)| a.abs() + b.abs()).sum::<f64>())
         .fold(0.0, f64::max);
-    let qmax0 = q.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let bound = 1e3 * (qmax0 + 10.0 * te_scale + 1e-6);
+    // Divergence bound: 1000 times the static displacement scale under the largest torque.
+    let t_abs = torque.torque_n_m.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let q_t = model.solve_static(t_abs, &vec![0.0; model.meshes.len()])?;
+    let q_scale = q
+        .iter()
+        .chain(q_t.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    let bound = 1e3 * (q_scale + 10.0 * te_scale + 1e-6);
 
     let nm = model.meshes.len();
     let nb = model.bearing.len();

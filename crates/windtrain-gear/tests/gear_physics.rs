@@ -677,3 +677,25 @@ fn drivetrain_boundary_condition() {
         "{sum_dyn} vs {want_f}"
     );
 }
+
+#[test]
+fn soft_supports_under_a_ramp_are_not_mistaken_for_divergence() {
+    // K = 1e6 N/m (the sweeps' lower end) deflects the planet bearings by about 0.4 m at nominal
+    // torque: linear and stable, far above any fixed displacement bound.
+    let c = generic(3, 1e6, 0.0);
+    let m = GearModel::new(&c).unwrap();
+    let ramp = TorqueSeries {
+        time_s: vec![0.0, 0.2],
+        torque_n_m: vec![0.0, T_NOM],
+    };
+    let sim = GearSimConfig {
+        duration_s: 0.3,
+        transient_s: 0.25,
+        ..Default::default()
+    };
+    let r = simulate(&m, &ramp, &sim, &Progress::new()).unwrap();
+    // planet1_L_tangential bearing force / K = the bearing deflection.
+    assert_eq!(r.bearing_names[1], "planet1_L_tangential");
+    let defl = r.bearing_force_n[1].last().unwrap().abs() / 1e6;
+    assert!(defl > 0.1, "{defl}");
+}
