@@ -633,13 +633,21 @@ fn grid_section(g: &StiffnessGrid, ring: bool) -> Section {
             true,
             "K_p",
         ));
-        verdicts.push(trend_verdict(
-            "Fig. 13: SL_sp^L changes clearly with K_s.",
-            &g.sl_sp_left,
-            true,
-            grid_trend(&g.sl_sp_left, true).0 > 0.0,
-            "K_s",
-        ));
+        let (dx, _) = grid_trend(&g.sl_sp_left, true);
+        let (dy, _) = grid_trend(&g.sl_sp_left, false);
+        verdicts.push(Verdict {
+            claim: "Fig. 13: SL_sp^L changes clearly with K_s, only slightly with K_p.".into(),
+            agreement: if dx.abs().max(dy.abs()) < SL_NOISE {
+                Agreement::Undecided
+            } else if dx.abs() > 2.0 * dy.abs() {
+                Agreement::Reproduced
+            } else if dx.abs() > dy.abs() {
+                Agreement::Partly
+            } else {
+                Agreement::NotReproduced
+            },
+            evidence: format!("mean change of SL_sp^L from the lowest to the highest K_s {dx:+.3e}, from the lowest to the highest K_p {dy:+.3e} (reproduced if the K_s change is more than twice the K_p change)."),
+        });
         verdicts.push(trend_verdict(
             "Fig. 13: SL_sp^L declines slightly as K_p increases.",
             &g.sl_sp_left,

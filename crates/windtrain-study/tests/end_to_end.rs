@@ -40,3 +40,32 @@ fn steady_uniform_wind_without_errors_shares_load_perfectly() {
         assert!((w.min - 1.0).abs() < 1e-9, "{w:?}");
     }
 }
+
+#[test]
+fn window_statistics_agree_with_the_gear_stage_own_global_sl() {
+    // Two implementations of eq. 40 (the gear stage's running maximum and the study's window
+    // statistics over the returned series) on the same turbulent run must give the same SL.
+    let mut s = Scenario::default();
+    s.simulation.duration_s = 1.5;
+    s.simulation.transient_s = 0.5;
+    let cfg = s.stage_configs().unwrap();
+    let (aero, _) = windtrain_study::aero_stage(&s, &Progress::new()).unwrap();
+    let model = windtrain_gear::GearModel::new(&cfg.gearbox).unwrap();
+    let torque = windtrain_gear::TorqueSeries {
+        time_s: aero.time_s.clone(),
+        torque_n_m: aero.hub_torque_n_m.clone(),
+    };
+    let run =
+        windtrain_gear::simulate(&model, &torque, &cfg.gear_solver, &Progress::new()).unwrap();
+    let g = windtrain_study::gear_stage(&s, &aero, &Progress::new()).unwrap();
+    let ls = windtrain_study::GlobalLoadSharing::from_series(&g, s.simulation.transient_s).unwrap();
+    // The same samples and the same maximum: equal to rounding of the window boundary test.
+    for (mine, theirs) in [
+        (ls.sp_left.global_sl, run.global.sp_left),
+        (ls.sp_right.global_sl, run.global.sp_right),
+        (ls.rp_left.global_sl, run.global.rp_left),
+        (ls.rp_right.global_sl, run.global.rp_right),
+    ] {
+        assert!((mine - theirs).abs() < 1e-12, "{mine} vs {theirs}");
+    }
+}
