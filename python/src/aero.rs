@@ -9,7 +9,7 @@ use crate::config_class;
 use crate::convert::to_py;
 use crate::errors::{IntoPyErr, PyResultExt, SimulationError, argument_error, config_error};
 use crate::runner;
-use crate::wind::PyWindField;
+use crate::wind::{PyBtsField, PyWindField};
 
 config_class!(
     PyTurbineConfig,
@@ -182,19 +182,28 @@ impl PyTurbine {
     fn simulate<'py>(
         &self,
         py: Python<'py>,
-        field: &Bound<'py, PyWindField>,
+        field: &Bound<'py, PyAny>,
         run: Option<&Bound<'py, PyAny>>,
         n_threads: Option<i64>,
         progress: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let explicit = run.is_some_and(|r| !r.is_none());
         let mut cfg = PyAeroRunConfig::extract_arg(run, "run")?;
-        let f = &field.get().inner;
-        if !explicit {
-            let span = f.grid().nt as f64 * f.dt_s();
-            if span > 0.0 {
-                cfg.duration_s = cfg.duration_s.min(span);
-            }
+        let (f, span): (&(dyn windtrain::wind::Inflow + Sync), f64) =
+            if let Ok(w) = field.cast::<PyWindField>() {
+                let w = &w.get().inner;
+                (w, w.grid().nt as f64 * w.dt_s())
+            } else if let Ok(b) = field.cast::<PyBtsField>() {
+                let b = &b.get().inner;
+                (b, b.grid.nt as f64 * b.grid.dt_s)
+            } else {
+                return Err(config_error(
+                    Some("field"),
+                    "field must be a WindField or a BtsField",
+                ));
+            };
+        if !explicit && span > 0.0 {
+            cfg.duration_s = cfg.duration_s.min(span);
         }
         let threads = runner::threads_arg(n_threads)?;
         let t = &self.inner;

@@ -10,7 +10,7 @@ use numpy::{
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use windtrain::wind::{Inflow, WindConfig, WindError, WindField};
+use windtrain::wind::{BtsField, Inflow, WindConfig, WindError, WindField};
 
 use crate::config_class;
 use crate::convert::to_py;
@@ -145,33 +145,7 @@ impl PyWindField {
         z_m: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
         t_s: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let np = py.import("numpy")?;
-        let b = np.call_method1(
-            "broadcast_arrays",
-            (y_m.as_untyped(), z_m.as_untyped(), t_s.as_untyped()),
-        )?;
-        let shape: Vec<usize> = b.get_item(0)?.getattr("shape")?.extract()?;
-        let flat = |i: usize| -> PyResult<Vec<f64>> {
-            let a = np.call_method1("ravel", (b.get_item(i)?,))?;
-            let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = a.extract()?;
-            Ok(a.as_array().iter().copied().collect())
-        };
-        let (ys, zs, ts) = (flat(0)?, flat(1)?, flat(2)?);
-        let field = &self.inner;
-        let out: Vec<f64> = py.detach(|| {
-            ys.iter()
-                .zip(&zs)
-                .zip(&ts)
-                .flat_map(|((y, z), t)| field.velocity(*y, *z, *t))
-                .collect()
-        });
-        let n = ys.len();
-        let arr: Bound<'py, PyArray2<f64>> = numpy::ndarray::Array2::from_shape_vec((n, 3), out)
-            .map_err(|e| SimulationError::new_err(e.to_string()))?
-            .into_pyarray(py);
-        let mut full = shape;
-        full.push(3);
-        Ok(arr.reshape(full)?.into_any())
+        query(py, &self.inner, y_m, z_m, t_s)
     }
 
     /// Achieved statistics of the total velocity at the hub (mean, std, <u'w'>, TI), a dict.
@@ -190,6 +164,25 @@ impl PyWindField {
         slf.py()
             .import("windtrain._xarray")?
             .call_method1("wind_to_xarray", (slf,))
+    }
+
+    /// Write a TurbSim `.bts` (ID 8 if `periodic`, else 7): totals = turbulence + shear, like
+    /// TurbSim (the tower shadow is applied by the aerodynamics, not stored).
+    #[pyo3(signature = (path, *, periodic = true))]
+    fn write_bts(&self, py: Python<'_>, path: std::path::PathBuf, periodic: bool) -> PyResult<()> {
+        let f = &self.inner;
+        py.detach(|| windtrain::wind::write_bts(f, &path, periodic))
+            .py_err()
+    }
+
+    /// Write the field in the format the path names: `.bts` (TurbSim, periodic), `.npz` (numpy),
+    /// anything else a HAWC2 folder of u.bin, v.bin, w.bin. Returns the format's name.
+    fn write(&self, py: Python<'_>, path: std::path::PathBuf) -> PyResult<String> {
+        let f = &self.inner;
+        let fmt = py
+            .detach(|| windtrain::wind::write_any(f, &path))
+            .py_err()?;
+        Ok(format!("{fmt:?}").to_lowercase())
     }
 
     fn __repr__(&self) -> String {
@@ -227,6 +220,191 @@ impl PyWindField {
     }
 }
 
+/// A wind field read from a TurbSim `.bts` file: total velocities on a grid.
+#[pyclass(module = "windtrain._windtrain", name = "BtsField", frozen)]
+pub struct PyBtsField {
+    /// The Rust field.
+    pub inner: BtsField,
+}
+
+#[pymethods]
+impl PyBtsField {
+    /// Shape (3, nt, ny, nz) of the velocity array.
+    #[getter]
+    fn shape(&self) -> (usize, usize, usize, usize) {
+        let g = &self.inner.grid;
+        (3, g.nt, g.ny(), g.nz())
+    }
+
+    /// Lateral grid coordinates y, m.
+    #[getter]
+    fn y<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.inner.grid.y_m.clone().into_pyarray(py)
+    }
+
+    /// Grid heights z, m.
+    #[getter]
+    fn z<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.inner.grid.z_m.clone().into_pyarray(py)
+    }
+
+    /// Sample times t, s.
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        let g = &self.inner.grid;
+        (0..g.nt)
+            .map(|k| k as f64 * g.dt_s)
+            .collect::<Vec<f64>>()
+            .into_pyarray(py)
+    }
+
+    /// Time step, s.
+    #[getter]
+    fn dt_s(&self) -> f64 {
+        self.inner.grid.dt_s
+    }
+
+    /// Hub-height mean speed from the header, m/s.
+    #[getter]
+    fn hub_mean_speed_m_s(&self) -> f64 {
+        self.inner.hub_speed_m_s
+    }
+
+    /// Hub height from the header, m.
+    #[getter]
+    fn hub_height_m(&self) -> f64 {
+        self.inner.hub_height_m
+    }
+
+    /// 7 (non-periodic) or 8 (periodic).
+    #[getter]
+    fn file_id(&self) -> i16 {
+        self.inner.file_id
+    }
+
+    /// The file's description text.
+    #[getter]
+    fn description(&self) -> &str {
+        &self.inner.description
+    }
+
+    /// Total velocity, m/s, float32 (3, nt, ny, nz): a read-only view of the Rust buffer.
+    #[getter]
+    fn u<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyArray4<f32>>> {
+        let f = &slf.get().inner;
+        let g = &f.grid;
+        let view = ArrayView4::from_shape((3, g.nt, g.ny(), g.nz()), &f.data)
+            .map_err(|e| SimulationError::new_err(format!("field layout: {e}")))?;
+        // SAFETY: the buffer belongs to the frozen `BtsField` object, never mutated, kept alive
+        // as the array's base object.
+        let arr = unsafe { PyArray4::borrow_from_array(&view, slf.clone().into_any()) };
+        let kw = PyDict::new(slf.py());
+        kw.set_item("write", false)?;
+        arr.call_method("setflags", (), Some(&kw))?;
+        Ok(arr)
+    }
+
+    /// Velocity [u, v, w] in m/s at points (interpolated; broadcast), shape `shape + (3,)`.
+    fn velocity<'py>(
+        &self,
+        py: Python<'py>,
+        y_m: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        z_m: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+        t_s: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        query(py, &self.inner, y_m, z_m, t_s)
+    }
+
+    /// An xarray Dataset with u, v, w on (time, y, z) (needs xarray).
+    fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        slf.py()
+            .import("windtrain._xarray")?
+            .call_method1("wind_to_xarray", (slf,))
+    }
+
+    fn __repr__(&self) -> String {
+        let g = &self.inner.grid;
+        format!(
+            "BtsField(nt={}, ny={}, nz={}, dt_s={:?}, hub_mean_speed_m_s={:?})",
+            g.nt,
+            g.ny(),
+            g.nz(),
+            g.dt_s,
+            self.inner.hub_speed_m_s
+        )
+    }
+
+    /// Pickles as the `.bts` bytes (re-encoding the stored int16 levels exactly).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
+        let f = &slf.get().inner;
+        let bytes = windtrain::wind::io::bts::encode_bts(
+            &f.grid,
+            &f.data,
+            f.hub_speed_m_s,
+            f.hub_height_m,
+            f.file_id == 8,
+            &f.description,
+        );
+        Ok((
+            slf.get_type().getattr("_from_state")?,
+            (pyo3::types::PyBytes::new(slf.py(), &bytes),),
+        ))
+    }
+
+    /// Rebuild from pickle state (`.bts` bytes).
+    #[staticmethod]
+    fn _from_state(state: &[u8]) -> PyResult<Self> {
+        Ok(PyBtsField {
+            inner: windtrain::wind::io::read_bts_bytes(state, "pickle").py_err()?,
+        })
+    }
+}
+
+/// Read a TurbSim `.bts` file (any TurbSim or openfast-io writer).
+#[pyfunction]
+pub fn read_bts(py: Python<'_>, path: std::path::PathBuf) -> PyResult<PyBtsField> {
+    let f = py.detach(|| windtrain::wind::read_bts(&path)).py_err()?;
+    Ok(PyBtsField { inner: f })
+}
+
+/// Velocities at broadcast points from any inflow.
+fn query<'py>(
+    py: Python<'py>,
+    field: &(dyn Inflow + Sync),
+    y_m: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    z_m: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+    t_s: PyArrayLikeDyn<'py, f64, AllowTypeChange>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let np = py.import("numpy")?;
+    let b = np.call_method1(
+        "broadcast_arrays",
+        (y_m.as_untyped(), z_m.as_untyped(), t_s.as_untyped()),
+    )?;
+    let shape: Vec<usize> = b.get_item(0)?.getattr("shape")?.extract()?;
+    let flat = |i: usize| -> PyResult<Vec<f64>> {
+        let a = np.call_method1("ravel", (b.get_item(i)?,))?;
+        let a: PyArrayLikeDyn<'_, f64, AllowTypeChange> = a.extract()?;
+        Ok(a.as_array().iter().copied().collect())
+    };
+    let (ys, zs, ts) = (flat(0)?, flat(1)?, flat(2)?);
+    let out: Vec<f64> = py.detach(|| {
+        ys.iter()
+            .zip(&zs)
+            .zip(&ts)
+            .flat_map(|((y, z), t)| field.velocity(*y, *z, *t))
+            .collect()
+    });
+    let n = ys.len();
+    let arr: Bound<'py, PyArray2<f64>> = numpy::ndarray::Array2::from_shape_vec((n, 3), out)
+        .map_err(|e| SimulationError::new_err(e.to_string()))?
+        .into_pyarray(py);
+    let mut full = shape;
+    full.push(3);
+    Ok(arr.reshape(full)?.into_any())
+}
+
 /// Generate a turbulent wind field (paper eqs. 23-36) from `config` (a `WindConfig`, a dict of
 /// overrides, or None for the paper's defaults).
 #[pyfunction]
@@ -250,6 +428,8 @@ pub fn generate_wind(
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyWindConfig>()?;
     m.add_class::<PyWindField>()?;
+    m.add_class::<PyBtsField>()?;
+    m.add_function(wrap_pyfunction!(read_bts, m)?)?;
     m.add_function(wrap_pyfunction!(generate_wind, m)?)?;
     Ok(())
 }

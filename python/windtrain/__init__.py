@@ -19,6 +19,7 @@ call; all but ``ConfigError`` derive from ``WindtrainError``. File-system failur
 from windtrain._api import aero_stage, gear_stage, run_scenario, sweep
 from windtrain._windtrain import (
     AeroRunConfig,
+    BtsField,
     CancelledError,
     ConfigError,
     GearboxConfig,
@@ -38,6 +39,7 @@ from windtrain._windtrain import (
     integrated_shares,
     load_sharing,
     rate_of_change,
+    read_bts,
     window_stats,
 )
 from windtrain.results import AeroSeries, GearSeries, RunResult, SweepResult
@@ -57,6 +59,8 @@ __all__ = [
     # stages
     "generate_wind",
     "WindField",
+    "read_bts",
+    "BtsField",
     "Turbine",
     "GearModel",
     # study

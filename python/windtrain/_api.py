@@ -15,9 +15,10 @@ ScenarioLike = Scenario | Mapping[str, Any] | None
 
 
 def _scn(scenario: ScenarioLike) -> Scenario | dict[str, Any] | None:
-    if scenario is None or isinstance(scenario, Scenario):
-        return scenario
-    return dict(scenario)
+    if isinstance(scenario, Mapping):
+        return dict(scenario)
+    # Scenario, None, or anything else: the native layer accepts or names the argument.
+    return scenario  # type: ignore[return-value]
 
 
 def run_scenario(

@@ -24,11 +24,10 @@ def wind_to_xarray(field: Any) -> Any:
         n: (dims, vel[i], {"units": "m/s", "description": f"{d} velocity"})
         for i, (n, d) in enumerate(names)
     }
-    cfg = field.config
-    attrs = {
-        "hub_height_m": cfg.hub_height_m,
-        "mean_speed_m_s": cfg.mean_speed_m_s,
-        "seed": cfg.seed,
-        "source": "windtrain",
-    }
+    cfg = getattr(field, "config", None)
+    attrs: dict[str, Any] = {"hub_mean_speed_m_s": field.hub_mean_speed_m_s, "source": "windtrain"}
+    if cfg is not None:
+        attrs.update(hub_height_m=cfg.hub_height_m, seed=cfg.seed)
+    else:
+        attrs.update(hub_height_m=field.hub_height_m, description=field.description)
     return xr.Dataset(data, coords=coords, attrs=attrs)

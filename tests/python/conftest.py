@@ -54,3 +54,26 @@ def cli() -> Cli:
 @pytest.fixture(scope="session")
 def root() -> Path:
     return ROOT
+
+
+@pytest.fixture(scope="session")
+def tiny():
+    """A scenario small enough for tests: 1.5 s, an 8 x 8 wind grid, 2-point paper grids.
+
+    The physics is tested in the Rust crates; here the numbers only need to be real and
+    reproducible, so the sizes are the smallest the stages accept comfortably.
+    """
+    import windtrain
+
+    return windtrain.Scenario(
+        simulation={"duration_s": 1.5, "transient_s": 0.5},
+        wind={"grid_ny": 8, "grid_nz": 8},
+        study={
+            "paper": {
+                "case_duration_s": 1.0,
+                "case_transient_s": 0.3,
+                "grid_points": 2,
+                "seeds": 2,
+            }
+        },
+    )

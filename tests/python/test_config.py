@@ -9,7 +9,14 @@ import pytest
 import windtrain
 from windtrain import Scenario
 
-CONFIG_CLASSES = [Scenario]
+CONFIG_CLASSES = [
+    Scenario,
+    windtrain.WindConfig,
+    windtrain.TurbineConfig,
+    windtrain.AeroRunConfig,
+    windtrain.GearboxConfig,
+    windtrain.GearSimConfig,
+]
 
 
 @pytest.mark.parametrize("cls", CONFIG_CLASSES)
