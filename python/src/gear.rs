@@ -48,6 +48,32 @@ fn matrix<'py>(py: Python<'py>, m: nalgebra::DMatrix<f64>) -> PyResult<Bound<'py
         .into_pyarray(py))
 }
 
+/// A simulation's result as a dict: the large per-sample tables move into numpy arrays directly
+/// (one contiguous copy each; the serde route would cost as much as the simulation itself), the
+/// small summaries go through serde.
+fn gear_run_dict(py: Python<'_>, r: windtrain::gear::GearRun) -> PyResult<Bound<'_, PyAny>> {
+    use crate::convert::{arr1, arr2};
+    let d = pyo3::types::PyDict::new(py);
+    d.set_item("global", to_py(py, &r.global)?)?;
+    d.set_item("global_amplitude", to_py(py, &r.global_amplitude)?)?;
+    d.set_item("window_samples", r.window_samples)?;
+    d.set_item("unloaded_samples", r.unloaded_samples)?;
+    d.set_item("step_s", r.step_s)?;
+    d.set_item("step_limit_s", r.step_limit_s)?;
+    d.set_item("step_count", r.step_count)?;
+    d.set_item("dof_names", r.dof_names)?;
+    d.set_item("mesh_names", r.mesh_names)?;
+    d.set_item("bearing_names", r.bearing_names)?;
+    d.set_item("time_s", arr1(py, r.time_s))?;
+    d.set_item("displacement", arr2(py, r.displacement)?)?;
+    d.set_item("mesh_force_n", arr2(py, r.mesh_force_n)?)?;
+    d.set_item("sl", arr2(py, r.sl)?)?;
+    d.set_item("bearing_force_n", arr2(py, r.bearing_force_n)?)?;
+    d.set_item("final_displacement", arr1(py, r.final_displacement))?;
+    d.set_item("final_velocity", arr1(py, r.final_velocity))?;
+    Ok(d.into_any())
+}
+
 /// The assembled lumped-parameter model of a herringbone planetary stage (8N + 20 DOF).
 #[pyclass(module = "windtrain._windtrain", name = "GearModel", frozen)]
 pub struct PyGearModel {
@@ -198,7 +224,7 @@ impl PyGearModel {
             windtrain::gear::simulate(m, &series, &cfg, p)
         })?
         .py_err()?;
-        to_py(py, &r)
+        gear_run_dict(py, r)
     }
 
     fn __repr__(&self) -> String {
