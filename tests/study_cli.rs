@@ -169,3 +169,65 @@ fn resumed_sweep_equals_a_sweep_run_through() {
         std::fs::read_to_string(resumed.join("sweep.csv")).unwrap()
     );
 }
+
+#[test]
+fn paper_writes_the_report_and_every_stable_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("paper");
+    // Tiny resolution: the structure is under test here, not the numbers.
+    let sets = [
+        "simulation.duration_s=1.2",
+        "simulation.transient_s=0.4",
+        "study.paper.grid_points=2",
+        "study.paper.case_duration_s=0.8",
+        "study.paper.case_transient_s=0.3",
+        "study.paper.seeds=2",
+        "study.paper.wind_bins_m_s=[8.0, 11.0]",
+        "study.paper.shear_exponents=[0.0, 0.2]",
+        "study.paper.tower_top_radii_m=[0.6, 1.0]",
+    ];
+    let mut cmd = windtrain();
+    cmd.args(["paper", "--quiet", "--threads", "2", "--out"])
+        .arg(&out_dir);
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    for key in [
+        "table3",
+        "table4",
+        "contribution_rates",
+        "stiffness_sweeps",
+        "mesh_forces",
+        "timing_s",
+        "torque_revolution",
+        "seeds",
+        "wind_bins",
+        "scenario",
+    ] {
+        assert!(s.get(key).is_some(), "summary.json lacks `{key}`");
+    }
+    for factor in ["turbulence", "tower_shadow", "wind_shear"] {
+        assert!(s["contribution_rates"][factor]["sl_rp1_L"]["paper_mean_pct"].is_number());
+    }
+    assert_eq!(s["contribution_rates"]["units"], "%");
+    assert_eq!(s["table3"]["rows"].as_array().unwrap().len(), 2);
+    let html = std::fs::read_to_string(out_dir.join("report.html")).unwrap();
+    // Every figure inline, axes with units, each section with the paper's numbers and a verdict.
+    assert!(
+        html.matches("<svg").count() >= 30,
+        "{}",
+        html.matches("<svg").count()
+    );
+    assert!(html.contains("(N/m)") && html.contains("(kN m)") && html.contains("time (s)"));
+    assert!(html.contains("The paper reports:") && html.contains("This model:"));
+    assert!(!html.contains("NaN"));
+}

@@ -28,7 +28,7 @@ pub mod timeseries;
 
 pub use error::StudyError;
 pub use output::{RunSummary, run_scenario_sweep, write_run, write_wind_bts};
-pub use paper::{PaperResults, run_paper, write_paper};
+pub use paper::{Analysis, PaperResults, run_paper, write_paper};
 pub use pipeline::{
     AeroSeries, GearSeries, GlobalLoadSharing, RunResult, aero_stage, gear_stage, run_scenario,
 };

@@ -45,111 +45,164 @@ pub struct PaperTiming {
     pub total: f64,
 }
 
-/// Every result of the paper run.
+/// The analyses `windtrain paper` can run (`--only`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Analysis {
+    /// Figs 9-11: torque over a revolution.
+    Revolution,
+    /// Figs 12-15: the two stiffness grids.
+    Grids,
+    /// Figs 16-23 and eq. 41: the five effect runs, contribution rates, mesh forces.
+    Effects,
+    /// Tables 3 and 4.
+    Tables,
+    /// Seed spread, K_gamma and wind-speed bins.
+    Beyond,
+}
+
+impl Analysis {
+    /// Every analysis, in report order.
+    pub const ALL: [Analysis; 5] = [
+        Analysis::Revolution,
+        Analysis::Grids,
+        Analysis::Effects,
+        Analysis::Tables,
+        Analysis::Beyond,
+    ];
+}
+
+/// Every result of the paper run (an analysis left out with `--only` is `None`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PaperResults {
     /// The base scenario.
     pub scenario: Scenario,
     /// Figs 9-11.
-    pub torque_revolution: RevolutionTorques,
+    pub torque_revolution: Option<RevolutionTorques>,
     /// Figs 12-13: (K_s, K_p).
-    pub grid_sun: StiffnessGrid,
+    pub grid_sun: Option<StiffnessGrid>,
     /// Figs 14-15: (K_r, K_p).
-    pub grid_ring: StiffnessGrid,
+    pub grid_ring: Option<StiffnessGrid>,
     /// Figs 16-17 and eq. 41.
-    pub contribution: ContributionAnalysis,
+    pub contribution: Option<ContributionAnalysis>,
     /// Figs 18-23.
-    pub dynamics: DynamicsComparison,
+    pub dynamics: Option<DynamicsComparison>,
     /// Table 3 (shear exponent).
-    pub table3: OneFactorTable,
+    pub table3: Option<OneFactorTable>,
     /// Table 4 (tower top radius).
-    pub table4: OneFactorTable,
+    pub table4: Option<OneFactorTable>,
     /// Several seeds, all effects.
-    pub seeds: SeedSpread,
+    pub seeds: Option<SeedSpread>,
     /// Cut-in to cut-out.
-    pub wind_bins: WindBins,
+    pub wind_bins: Option<WindBins>,
     /// Wall time per analysis, s.
     pub timing_s: PaperTiming,
 }
 
-/// Run every analysis on `base`. With `dir`, grid and table cases are written to
-/// `dir/cases/<analysis>/` as they complete and `resume` reuses them.
+/// Run the analyses in `only` (empty: all) on `base`. With `dir`, grid and table cases are
+/// written to `dir/cases/<analysis>/` as they complete and `resume` reuses them.
 pub fn run_paper(
     base: &Scenario,
+    only: &[Analysis],
     dir: Option<&Path>,
     resume: bool,
     progress: &Progress,
 ) -> Result<PaperResults, StudyError> {
     windtrain_core::Validate::validate(base)?;
+    let want = |a: Analysis| only.is_empty() || only.contains(&a);
     let p = &base.study.paper;
     let t_all = Instant::now();
     let mut timing = PaperTiming::default();
     let sub = |name: &str| dir.map(|d| d.join("cases").join(name));
-
-    let t = Instant::now();
-    let torque_revolution = torque_over_revolution(base, progress)?;
-    timing.torque_revolution = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let k = log_space(p.grid_min_n_per_m, p.grid_max_n_per_m, p.grid_points);
-    let d = sub("grid-ks-kp");
-    let grid_sun = stiffness_grid(base, K_SUN, &k, &k, d.as_deref(), resume, progress)?;
-    let d = sub("grid-kr-kp");
-    let grid_ring = stiffness_grid(base, K_RING, &k, &k, d.as_deref(), resume, progress)?;
-    timing.stiffness_sweeps = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let runs = effect_runs(base, progress)?;
-    let contribution = contribution_analysis(&runs)?;
-    let dynamics = dynamics_comparison(&runs)?;
-    drop(runs);
-    timing.effect_runs = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let d = sub("table3");
-    let table3 = one_factor_table(
-        base,
-        "wind.shear_exponent",
-        &p.shear_exponents,
-        (false, true, false),
-        "wind shear only (no tower shadow, no turbulence), as the paper's Table 3",
-        d.as_deref(),
-        resume,
-        progress,
-    )?;
-    let d = sub("table4");
-    let table4 = one_factor_table(
-        base,
-        "wind.tower_top_radius_m",
-        &p.tower_top_radii_m,
-        (false, true, true),
-        "wind shear and tower shadow, no turbulence (the paper does not say; section 3.1.1's setting)",
-        d.as_deref(),
-        resume,
-        progress,
-    )?;
-    timing.tables = t.elapsed().as_secs_f64();
-
-    let t = Instant::now();
-    let seeds = seed_spread(base, p.seeds, progress)?;
-    timing.seeds = t.elapsed().as_secs_f64();
-    let t = Instant::now();
-    let wind_bins = wind_speed_bins(base, &p.wind_bins_m_s, progress)?;
-    timing.wind_bins = t.elapsed().as_secs_f64();
-    timing.total = t_all.elapsed().as_secs_f64();
-    Ok(PaperResults {
+    let mut r = PaperResults {
         scenario: base.clone(),
-        torque_revolution,
-        grid_sun,
-        grid_ring,
-        contribution,
-        dynamics,
-        table3,
-        table4,
-        seeds,
-        wind_bins,
+        torque_revolution: None,
+        grid_sun: None,
+        grid_ring: None,
+        contribution: None,
+        dynamics: None,
+        table3: None,
+        table4: None,
+        seeds: None,
+        wind_bins: None,
         timing_s: timing,
-    })
+    };
+
+    if want(Analysis::Revolution) {
+        let t = Instant::now();
+        r.torque_revolution = Some(torque_over_revolution(base, progress)?);
+        timing.torque_revolution = t.elapsed().as_secs_f64();
+    }
+    if want(Analysis::Grids) {
+        let t = Instant::now();
+        let k = log_space(p.grid_min_n_per_m, p.grid_max_n_per_m, p.grid_points);
+        let d = sub("grid-ks-kp");
+        r.grid_sun = Some(stiffness_grid(
+            base,
+            K_SUN,
+            &k,
+            &k,
+            d.as_deref(),
+            resume,
+            progress,
+        )?);
+        let d = sub("grid-kr-kp");
+        r.grid_ring = Some(stiffness_grid(
+            base,
+            K_RING,
+            &k,
+            &k,
+            d.as_deref(),
+            resume,
+            progress,
+        )?);
+        timing.stiffness_sweeps = t.elapsed().as_secs_f64();
+    }
+    if want(Analysis::Effects) {
+        let t = Instant::now();
+        let runs = effect_runs(base, progress)?;
+        r.contribution = Some(contribution_analysis(&runs)?);
+        r.dynamics = Some(dynamics_comparison(&runs)?);
+        drop(runs);
+        timing.effect_runs = t.elapsed().as_secs_f64();
+    }
+    if want(Analysis::Tables) {
+        let t = Instant::now();
+        let d = sub("table3");
+        r.table3 = Some(one_factor_table(
+            base,
+            "wind.shear_exponent",
+            &p.shear_exponents,
+            (false, true, false),
+            "wind shear only (no tower shadow, no turbulence), as the paper's Table 3",
+            d.as_deref(),
+            resume,
+            progress,
+        )?);
+        let d = sub("table4");
+        r.table4 = Some(one_factor_table(
+            base,
+            "wind.tower_top_radius_m",
+            &p.tower_top_radii_m,
+            (false, true, true),
+            "wind shear and tower shadow, no turbulence (the paper does not say; section 3.1.1's setting)",
+            d.as_deref(),
+            resume,
+            progress,
+        )?);
+        timing.tables = t.elapsed().as_secs_f64();
+    }
+    if want(Analysis::Beyond) {
+        let t = Instant::now();
+        r.seeds = Some(seed_spread(base, p.seeds, progress)?);
+        timing.seeds = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        r.wind_bins = Some(wind_speed_bins(base, &p.wind_bins_m_s, progress)?);
+        timing.wind_bins = t.elapsed().as_secs_f64();
+    }
+    timing.total = t_all.elapsed().as_secs_f64();
+    r.timing_s = timing;
+    Ok(r)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -201,113 +254,148 @@ fn table_json(t: &OneFactorTable, unit: &str) -> Value {
     })
 }
 
-/// The summary with stable keys and units.
+/// The summary with stable keys and units (keys of analyses left out with `--only` are absent).
 pub fn paper_summary(r: &PaperResults) -> Value {
-    let c = &r.contribution;
-    let factor = |pick: fn(&crate::contribution::PerFactor) -> f64| -> Value {
-        let per: serde_json::Map<String, Value> = c
-            .signals
+    let mut out = serde_json::Map::new();
+    out.insert("windtrain_version".into(), json!(env!("CARGO_PKG_VERSION")));
+    out.insert("scenario".into(), json!(r.scenario));
+    if let Some(t) = &r.table3 {
+        out.insert(
+            "table3".into(),
+            table_json(t, "dimensionless (shear exponent)"),
+        );
+    }
+    if let Some(t) = &r.table4 {
+        out.insert("table4".into(), table_json(t, "m (tower top radius)"));
+    }
+    if let Some(c) = &r.contribution {
+        let factor = |pick: fn(&crate::contribution::PerFactor) -> f64| -> Value {
+            let per: serde_json::Map<String, Value> = c
+                .signals
+                .iter()
+                .map(|s| {
+                    (
+                        s.signal.clone(),
+                        json!({
+                            "paper_mean_pct": pick(&s.paper.mean_pct),
+                            "paper_min_pct": pick(&s.paper.min_pct),
+                            "paper_max_pct": pick(&s.paper.max_pct),
+                            "robust_mean_pct": pick(&s.robust.mean_pct),
+                            "robust_min_pct": pick(&s.robust.min_pct),
+                            "robust_max_pct": pick(&s.robust.max_pct),
+                            "integrated_pct": pick(&s.integrated_pct),
+                        }),
+                    )
+                })
+                .collect();
+            Value::Object(per)
+        };
+        out.insert(
+            "contribution_rates".into(),
+            json!({
+                "turbulence": factor(|f| f.turbulence),
+                "tower_shadow": factor(|f| f.tower_shadow),
+                "wind_shear": factor(|f| f.wind_shear),
+                "rate_of_change_mean_abs_pct": c.signals.iter().map(|s| (s.signal.clone(), json!(s.mean_abs_rate_of_change_pct))).collect::<serde_json::Map<_, _>>(),
+                "undefined_samples_paper_definition": c.signals.iter().map(|s| (s.signal.clone(), json!(s.paper.undefined_samples))).collect::<serde_json::Map<_, _>>(),
+                "window_start_s": c.window_start_s,
+                "definitions": {
+                    "paper": "eq. 41 as printed: r_i = (s_i - s_t) / sum_j (s_j - s_t) * 100 %, mean over samples with |denominator| >= 1e-9",
+                    "robust": "r_i = |s_i - s_t| / sum_j |s_j - s_t| * 100 %, mean over samples",
+                    "integrated": "sum_t |s_i - s_t| / sum_j sum_t |s_j - s_t| * 100 %",
+                },
+                "units": "%",
+            }),
+        );
+    }
+    if r.grid_sun.is_some() || r.grid_ring.is_some() {
+        let mut g = serde_json::Map::new();
+        if let Some(x) = &r.grid_sun {
+            g.insert("ks_kp".into(), grid_json(x));
+        }
+        if let Some(x) = &r.grid_ring {
+            g.insert("kr_kp".into(), grid_json(x));
+        }
+        out.insert("stiffness_sweeps".into(), Value::Object(g));
+    }
+    if let Some(d) = &r.dynamics {
+        let mesh: Vec<Value> = d
+            .channels
             .iter()
-            .map(|s| {
-                (
-                    s.signal.clone(),
-                    json!({
-                        "paper_mean_pct": pick(&s.paper.mean_pct),
-                        "paper_min_pct": pick(&s.paper.min_pct),
-                        "paper_max_pct": pick(&s.paper.max_pct),
-                        "robust_mean_pct": pick(&s.robust.mean_pct),
-                        "robust_min_pct": pick(&s.robust.min_pct),
-                        "robust_max_pct": pick(&s.robust.max_pct),
-                        "integrated_pct": pick(&s.integrated_pct),
-                    }),
-                )
+            .map(|ch| {
+                json!({
+                    "name": ch.name, "unit": ch.unit,
+                    "steady_mean": ch.steady_mean, "steady_std": ch.steady_std,
+                    "turbulent_mean": ch.turbulent_mean, "turbulent_std": ch.turbulent_std,
+                })
             })
             .collect();
-        Value::Object(per)
-    };
-    let mesh: Vec<Value> = r
-        .dynamics
-        .channels
-        .iter()
-        .map(|ch| {
+        out.insert(
+            "mesh_forces".into(),
             json!({
-                "name": ch.name, "unit": ch.unit,
-                "steady_mean": ch.steady_mean, "steady_std": ch.steady_std,
-                "turbulent_mean": ch.turbulent_mean, "turbulent_std": ch.turbulent_std,
+                "channels": mesh,
+                "window_start_s": d.window_start_s,
+                "units": "each channel names its unit (N for forces, m axial, rad torsional)",
+            }),
+        );
+    }
+    if let Some(rev) = &r.torque_revolution {
+        let cases: Vec<Value> = rev
+            .cases
+            .iter()
+            .map(|k| {
+                json!({
+                    "label": k.label,
+                    "hub_mean_n_m": k.hub_mean_n_m,
+                    "hub_range_n_m": k.hub_range_n_m,
+                    "hub_3p_amplitude_n_m": k.hub_3p_amplitude_n_m,
+                    "blade_1p_amplitude_n_m": k.blade_1p_amplitude_n_m,
+                    "blade_min_azimuth_deg": k.blade_min_azimuth_deg,
+                })
             })
-        })
-        .collect();
-    let rev: Vec<Value> = r
-        .torque_revolution
-        .cases
-        .iter()
-        .map(|k| {
+            .collect();
+        out.insert(
+            "torque_revolution".into(),
             json!({
-                "label": k.label,
-                "hub_mean_n_m": k.hub_mean_n_m,
-                "hub_range_n_m": k.hub_range_n_m,
-                "hub_3p_amplitude_n_m": k.hub_3p_amplitude_n_m,
-                "blade_1p_amplitude_n_m": k.blade_1p_amplitude_n_m,
-                "blade_min_azimuth_deg": k.blade_min_azimuth_deg,
-            })
-        })
-        .collect();
-    let sp = &r.seeds.spread;
-    json!({
-        "windtrain_version": env!("CARGO_PKG_VERSION"),
-        "scenario": r.scenario,
-        "table3": table_json(&r.table3, "dimensionless (shear exponent)"),
-        "table4": table_json(&r.table4, "m (tower top radius)"),
-        "contribution_rates": {
-            "turbulence": factor(|f| f.turbulence),
-            "tower_shadow": factor(|f| f.tower_shadow),
-            "wind_shear": factor(|f| f.wind_shear),
-            "rate_of_change_mean_abs_pct": c.signals.iter().map(|s| (s.signal.clone(), json!(s.mean_abs_rate_of_change_pct))).collect::<serde_json::Map<_, _>>(),
-            "undefined_samples_paper_definition": c.signals.iter().map(|s| (s.signal.clone(), json!(s.paper.undefined_samples))).collect::<serde_json::Map<_, _>>(),
-            "window_start_s": c.window_start_s,
-            "definitions": {
-                "paper": "eq. 41 as printed: r_i = (s_i - s_t) / sum_j (s_j - s_t) * 100 %, mean over samples with |denominator| >= 1e-9",
-                "robust": "r_i = |s_i - s_t| / sum_j |s_j - s_t| * 100 %, mean over samples",
-                "integrated": "sum_t |s_i - s_t| / sum_j sum_t |s_j - s_t| * 100 %",
-            },
-            "units": "%",
-        },
-        "stiffness_sweeps": {
-            "ks_kp": grid_json(&r.grid_sun),
-            "kr_kp": grid_json(&r.grid_ring),
-        },
-        "mesh_forces": {
-            "channels": mesh,
-            "window_start_s": r.dynamics.window_start_s,
-            "units": "each channel names its unit (N for forces, m axial, rad torsional)",
-        },
-        "torque_revolution": {
-            "start_time_s": r.torque_revolution.start_time_s,
-            "rotor_speed_rpm": r.torque_revolution.rotor_speed_rpm,
-            "cases": rev,
-            "units": {"torque": "N m", "azimuth": "deg"},
-        },
-        "seeds": {
-            "seeds": r.seeds.seeds,
-            "sl_rp_left": r.seeds.sl_rp_left,
-            "sl_rp_right": r.seeds.sl_rp_right,
-            "sl_sp_left": r.seeds.sl_sp_left,
-            "sl_sp_right": r.seeds.sl_sp_right,
-            "mean_std_rp_left": [sp[0].mean, sp[0].std],
-            "mean_std_rp_right": [sp[1].mean, sp[1].std],
-            "mean_std_sp_left": [sp[2].mean, sp[2].std],
-            "mean_std_sp_right": [sp[3].mean, sp[3].std],
-            "k_gamma": r.seeds.k_gamma,
-            "seeds_above_k_gamma": r.seeds.seeds_above_k_gamma,
-            "units": "dimensionless",
-        },
-        "wind_bins": {
-            "rows": r.wind_bins.rows,
-            "k_gamma": r.wind_bins.k_gamma,
-            "units": {"speed_m_s": "m/s", "mean_hub_torque_n_m": "N m", "sl": "dimensionless [rp L, rp R, sp L, sp R]"},
-        },
-        "timing_s": r.timing_s,
-    })
+                "start_time_s": rev.start_time_s,
+                "rotor_speed_rpm": rev.rotor_speed_rpm,
+                "cases": cases,
+                "units": {"torque": "N m", "azimuth": "deg"},
+            }),
+        );
+    }
+    if let Some(sd) = &r.seeds {
+        let sp = &sd.spread;
+        out.insert(
+            "seeds".into(),
+            json!({
+                "seeds": sd.seeds,
+                "sl_rp_left": sd.sl_rp_left,
+                "sl_rp_right": sd.sl_rp_right,
+                "sl_sp_left": sd.sl_sp_left,
+                "sl_sp_right": sd.sl_sp_right,
+                "mean_std_rp_left": [sp[0].mean, sp[0].std],
+                "mean_std_rp_right": [sp[1].mean, sp[1].std],
+                "mean_std_sp_left": [sp[2].mean, sp[2].std],
+                "mean_std_sp_right": [sp[3].mean, sp[3].std],
+                "k_gamma": sd.k_gamma,
+                "seeds_above_k_gamma": sd.seeds_above_k_gamma,
+                "units": "dimensionless",
+            }),
+        );
+    }
+    if let Some(w) = &r.wind_bins {
+        out.insert(
+            "wind_bins".into(),
+            json!({
+                "rows": w.rows,
+                "k_gamma": w.k_gamma,
+                "units": {"speed_m_s": "m/s", "mean_hub_torque_n_m": "N m", "sl": "dimensionless [rp L, rp R, sp L, sp R]"},
+            }),
+        );
+    }
+    out.insert("timing_s".into(), json!(r.timing_s));
+    Value::Object(out)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -435,8 +523,7 @@ fn fmt4(v: Option<f64>) -> String {
 // ---------------------------------------------------------------------------------------------
 // Sections
 
-fn revolution_section(r: &PaperResults) -> Section {
-    let rev = &r.torque_revolution;
+fn revolution_section(rev: &RevolutionTorques, scenario: &Scenario) -> Section {
     let mut figs = Vec::new();
     for (k, case) in rev.cases.iter().enumerate() {
         let fig = 9 + k;
@@ -553,7 +640,7 @@ fn revolution_section(r: &PaperResults) -> Section {
         title: "Figures 9-11: blade and hub torque over one revolution".into(),
         setup: format!(
             "one revolution at {} rpm from t = {} s of the default scenario: shear only; shear + tower shadow; shear + shadow + turbulence (seed {}).",
-            rev.rotor_speed_rpm, rev.start_time_s, r.scenario.simulation.seed
+            rev.rotor_speed_rpm, rev.start_time_s, scenario.simulation.seed
         ),
         figures: figs,
         tables: vec![table],
@@ -706,8 +793,7 @@ fn grid_section(g: &StiffnessGrid, ring: bool) -> Section {
     }
 }
 
-fn contribution_section(r: &PaperResults) -> Section {
-    let c = &r.contribution;
+fn contribution_section(c: &ContributionAnalysis, scenario: &Scenario) -> Section {
     let mut figs = Vec::new();
     for s in &c.signals {
         let t = &s.robust.time_s;
@@ -848,7 +934,7 @@ fn contribution_section(r: &PaperResults) -> Section {
         title: "Figures 16-17 and eq. 41: contribution rates of turbulence, tower shadow and wind shear".into(),
         setup: format!(
             "five runs of {} s on seed {} (all effects; without turbulence; without tower shadow; without wind shear; steady uniform {} m/s), window from {} s; planet 1's sl_rp and sl_sp, left and right. The figures use the robust definition; the table gives all three.",
-            r.scenario.simulation.duration_s, r.scenario.simulation.seed, r.scenario.study.paper.steady_speed_m_s, c.window_start_s
+            scenario.simulation.duration_s, scenario.simulation.seed, scenario.study.paper.steady_speed_m_s, c.window_start_s
         ),
         figures: figs,
         tables: vec![table, ct_table],
@@ -857,8 +943,7 @@ fn contribution_section(r: &PaperResults) -> Section {
     }
 }
 
-fn dynamics_section(r: &PaperResults) -> Section {
-    let d = &r.dynamics;
+fn dynamics_section(d: &DynamicsComparison, scenario: &Scenario) -> Section {
     let mut figs = Vec::new();
     let fig_of = |name: &str| -> &str {
         if name.starts_with("Frp") {
@@ -1010,7 +1095,7 @@ fn dynamics_section(r: &PaperResults) -> Section {
         title: "Figures 18-23: mesh forces and displacements, steady against turbulent".into(),
         setup: format!(
             "the all-effects run and the steady uniform {} m/s run of the contribution analysis ({} s, seed {}); planet 1's half-mesh forces; axial (z, m) and torsional (theta, rad) displacements of the ring and sun halves.",
-            r.scenario.study.paper.steady_speed_m_s, r.scenario.simulation.duration_s, r.scenario.simulation.seed
+            scenario.study.paper.steady_speed_m_s, scenario.simulation.duration_s, scenario.simulation.seed
         ),
         figures: figs,
         tables: vec![table],
@@ -1129,8 +1214,7 @@ fn one_factor_section(
     }
 }
 
-fn beyond_section(r: &PaperResults) -> Section {
-    let s = &r.seeds;
+fn beyond_section(s: &SeedSpread, w: &WindBins, scenario: &Scenario) -> Section {
     let names = ["SL_rp^L", "SL_rp^R", "SL_sp^L", "SL_sp^R"];
     let seed_table = Table {
         caption: format!(
@@ -1159,7 +1243,6 @@ fn beyond_section(r: &PaperResults) -> Section {
             })
             .collect(),
     };
-    let w = &r.wind_bins;
     let bin_table = Table {
         caption: format!(
             "SL by wind-speed bin (m/s), all effects, fixed speed and pitch; K_gamma = {}",
@@ -1225,7 +1308,7 @@ fn beyond_section(r: &PaperResults) -> Section {
     Section {
         id: "beyond".into(),
         title: "Beyond the paper: seed spread, K_gamma, wind-speed bins".into(),
-        setup: format!("{} seeds from seed {}; bins at {:?} m/s; each run {} s with {} s discarded. Above rated speed the rotor keeps the paper's fixed speed and pitch (no controller), so the torque there is not a realistic operating load.", s.seeds.len(), r.scenario.simulation.seed, r.scenario.study.paper.wind_bins_m_s, r.scenario.study.paper.case_duration_s, r.scenario.study.paper.case_transient_s),
+        setup: format!("{} seeds from seed {}; bins at {:?} m/s; each run {} s with {} s discarded. Above rated speed the rotor keeps the paper's fixed speed and pitch (no controller), so the torque there is not a realistic operating load.", s.seeds.len(), scenario.simulation.seed, scenario.study.paper.wind_bins_m_s, scenario.study.paper.case_duration_s, scenario.study.paper.case_transient_s),
         figures: vec![fig],
         tables: vec![seed_table, bin_table],
         paper_reports: "nothing: the paper runs one seed at 11 m/s. IEC 61400-4-style tables give K_gamma = 1.10 for three planets; measured three-planet wind gearboxes sit at 1.08-1.16 (NREL GRC).".into(),
@@ -1237,7 +1320,7 @@ fn beyond_section(r: &PaperResults) -> Section {
     }
 }
 
-/// The report's sections.
+/// The report's sections (of the analyses that ran).
 pub fn paper_sections(r: &PaperResults) -> Vec<Section> {
     let t3 = [
         (0.0, 1.2127, 1.0360),
@@ -1253,30 +1336,42 @@ pub fn paper_sections(r: &PaperResults) -> Vec<Section> {
         (0.8, 1.2234, 1.0392),
         (1.0, 1.2350, 1.0402),
     ];
-    let mut ring = grid_section(&r.grid_ring, true);
-    let (sp_ks, sp_kr) = (
-        range_of(&r.grid_sun.sl_sp_left),
-        range_of(&r.grid_ring.sl_sp_left),
-    );
-    let (rp_ks, rp_kr) = (
-        range_of(&r.grid_sun.sl_rp_left),
-        range_of(&r.grid_ring.sl_rp_left),
-    );
-    ring.verdicts.push(Verdict {
-        claim: "Section 3.1.1: K_s strongly affects both SL_rp and SL_sp, while K_r mainly affects SL_rp (so stiffening the ring support is the best adjustment).".into(),
-        agreement: if sp_ks > sp_kr && rp_kr > sp_kr { Agreement::Reproduced } else if sp_ks > sp_kr || rp_kr > sp_kr { Agreement::Partly } else { Agreement::NotReproduced },
-        evidence: format!("max-min of SL_sp^L over the (K_s, K_p) grid {sp_ks:.3e}, over the (K_r, K_p) grid {sp_kr:.3e}; of SL_rp^L {rp_ks:.3e} and {rp_kr:.3e}."),
-    });
-    vec![
-        revolution_section(r),
-        grid_section(&r.grid_sun, false),
-        ring,
-        contribution_section(r),
-        dynamics_section(r),
-        one_factor_section(&r.table3, 3, "-", &t3),
-        one_factor_section(&r.table4, 4, "m", &t4),
-        beyond_section(r),
-    ]
+    let mut out = Vec::new();
+    if let Some(rev) = &r.torque_revolution {
+        out.push(revolution_section(rev, &r.scenario));
+    }
+    if let Some(g) = &r.grid_sun {
+        out.push(grid_section(g, false));
+    }
+    if let Some(gr) = &r.grid_ring {
+        let mut ring = grid_section(gr, true);
+        if let Some(gs) = &r.grid_sun {
+            let (sp_ks, sp_kr) = (range_of(&gs.sl_sp_left), range_of(&gr.sl_sp_left));
+            let (rp_ks, rp_kr) = (range_of(&gs.sl_rp_left), range_of(&gr.sl_rp_left));
+            ring.verdicts.push(Verdict {
+                claim: "Section 3.1.1: K_s strongly affects both SL_rp and SL_sp, while K_r mainly affects SL_rp (so stiffening the ring support is the best adjustment).".into(),
+                agreement: if sp_ks > sp_kr && rp_kr > sp_kr { Agreement::Reproduced } else if sp_ks > sp_kr || rp_kr > sp_kr { Agreement::Partly } else { Agreement::NotReproduced },
+                evidence: format!("max-min of SL_sp^L over the (K_s, K_p) grid {sp_ks:.3e}, over the (K_r, K_p) grid {sp_kr:.3e}; of SL_rp^L {rp_ks:.3e} and {rp_kr:.3e}."),
+            });
+        }
+        out.push(ring);
+    }
+    if let Some(c) = &r.contribution {
+        out.push(contribution_section(c, &r.scenario));
+    }
+    if let Some(d) = &r.dynamics {
+        out.push(dynamics_section(d, &r.scenario));
+    }
+    if let Some(t) = &r.table3 {
+        out.push(one_factor_section(t, 3, "-", &t3));
+    }
+    if let Some(t) = &r.table4 {
+        out.push(one_factor_section(t, 4, "m", &t4));
+    }
+    if let (Some(s), Some(w)) = (&r.seeds, &r.wind_bins) {
+        out.push(beyond_section(s, w, &r.scenario));
+    }
+    out
 }
 
 /// Write `dir/report.html` and `dir/summary.json`.
@@ -1294,7 +1389,7 @@ pub fn write_paper(r: &PaperResults, dir: &Path) -> Result<(), StudyError> {
         ),
         format!(
             "Run: windtrain {}, {} s runs at seed {}, {} x {} stiffness grids, {} threads. Wall time {:.1} s (figs 9-11 {:.1} s, grids {:.1} s, effect runs {:.1} s, tables {:.1} s, seeds {:.1} s, wind bins {:.1} s).",
-            env!("CARGO_PKG_VERSION"), r.scenario.simulation.duration_s, r.scenario.simulation.seed, r.grid_sun.x_n_per_m.len(), r.grid_sun.y_n_per_m.len(), rayon::current_num_threads(),
+            env!("CARGO_PKG_VERSION"), r.scenario.simulation.duration_s, r.scenario.simulation.seed, r.scenario.study.paper.grid_points, r.scenario.study.paper.grid_points, rayon::current_num_threads(),
             t.total, t.torque_revolution, t.stiffness_sweeps, t.effect_runs, t.tables, t.seeds, t.wind_bins
         ),
     ];
