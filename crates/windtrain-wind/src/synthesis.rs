@@ -30,7 +30,7 @@ use crate::coherence::Coherence;
 use crate::config::{CoherenceModel, FactorisationPath, WindConfig};
 use crate::error::WindError;
 use crate::field::{Grid, SynthesisReport, WindField};
-use crate::linalg::{cholesky_repaired, kron_apply, lower_mul, lower_solve};
+use crate::linalg::{cholesky_repaired, lower_mul, lower_solve};
 use crate::spectrum::Spectra;
 
 /// The factorisation path that will run for a configuration.
@@ -242,23 +242,11 @@ impl Setup {
         Ok(info)
     }
 
-    fn small_factor(&self, c: usize, f: f64, axis: usize) -> Result<Vec<f64>, WindError> {
-        let (m, d) = if axis == 0 {
-            (self.ny, self.dy)
-        } else {
-            (self.nz, self.dz)
-        };
-        let a: Vec<f64> = (0..m * m)
-            .map(|ij| {
-                let lag = (ij / m).abs_diff(ij % m) as f64 * d;
-                self.floor(self.coherence.separable_factor(c, f, axis, lag))
-            })
-            .collect();
-        cholesky_repaired(&a, m).map(|x| x.0).ok_or_else(|| {
-            WindError::Numerical(format!(
-                "lateral/vertical coherence factor failed at {f} Hz"
-            ))
-        })
+    /// AR(1) correlation of neighbours along `axis` (0: y, 1: z) for component `c` at `f`: the
+    /// separable factor on a uniform grid is the KMS matrix rho^|i-j|.
+    fn rho(&self, c: usize, f: f64, axis: usize) -> f64 {
+        let d = if axis == 0 { self.dy } else { self.dz };
+        self.coherence.separable_factor(c, f, axis, d)
     }
 
     #[allow(clippy::type_complexity)]
@@ -273,19 +261,12 @@ impl Setup {
     ) -> Result<[Vec<Complex64>; 3], WindError> {
         let (ny, nz) = (self.ny, self.nz);
         let n = ny * nz;
-        let fy: Vec<Vec<f64>> = (0..3)
-            .map(|c| self.small_factor(c, f, 0))
-            .collect::<Result<_, _>>()?;
-        let fz: Vec<Vec<f64>> = (0..3)
-            .map(|c| self.small_factor(c, f, 1))
-            .collect::<Result<_, _>>()?;
-        let mut out = [
-            vec![Complex64::new(0.0, 0.0); n],
-            vec![Complex64::new(0.0, 0.0); n],
-            vec![Complex64::new(0.0, 0.0); n],
-        ];
-        kron_apply(&fy[0], ny, &fz[0], nz, xa, &mut out[0]);
-        kron_apply(&fy[1], ny, &fz[1], nz, xv, &mut out[1]);
+        let ry: Vec<f64> = (0..3).map(|c| self.rho(c, f, 0)).collect();
+        let rz: Vec<f64> = (0..3).map(|c| self.rho(c, f, 1)).collect();
+        let fy: Vec<Vec<f64>> = ry.iter().map(|&r| kms_factor(r, ny)).collect();
+        let fz: Vec<Vec<f64>> = rz.iter().map(|&r| kms_factor(r, nz)).collect();
+        let out0 = ar1_apply(xa, ny, nz, ry[0], rz[0]);
+        let out1 = ar1_apply(xv, ny, nz, ry[1], rz[1]);
         // uw weights: (My (x) Mz) c = r with My = Ly_u o Ly_w, Mz = Lz_u o Lz_w.
         let my: Vec<f64> = fy[0].iter().zip(&fy[2]).map(|(a, b)| a * b).collect();
         let mz: Vec<f64> = fz[0].iter().zip(&fz[2]).map(|(a, b)| a * b).collect();
@@ -303,8 +284,8 @@ impl Setup {
             lower_solve(&mz, nz, &mut cm[iy * nz..(iy + 1) * nz]);
         }
         let eta = mix(xa, xb, &cm, info);
-        kron_apply(&fy[2], ny, &fz[2], nz, &eta, &mut out[2]);
-        Ok(out)
+        let out2 = ar1_apply(&eta, ny, nz, ry[2], rz[2]);
+        Ok([out0, out1, out2])
     }
 
     fn dense_factor(&self, c: usize, f: f64) -> Result<Vec<f64>, WindError> {
@@ -414,6 +395,41 @@ impl Setup {
     }
 }
 
+/// Closed-form Cholesky factor of the n x n KMS matrix rho^|i-j| (row-major, lower):
+/// L_i0 = rho^i, L_ik = rho^(i-k) sqrt(1 - rho^2) for 1 <= k <= i.
+fn kms_factor(rho: f64, n: usize) -> Vec<f64> {
+    let s = (1.0 - rho * rho).max(0.0).sqrt();
+    let mut l = vec![0.0; n * n];
+    for i in 0..n {
+        l[i * n] = rho.powi(i as i32);
+        for k in 1..=i {
+            l[i * n + k] = rho.powi((i - k) as i32) * s;
+        }
+    }
+    l
+}
+
+/// (L_y (x) L_z) x for KMS factors, applied as the AR(1) recursion x_i = rho x_(i-1) + s e_i
+/// along z (rows, contiguous) and then along y: O(N) per component.
+fn ar1_apply(x: &[Complex64], ny: usize, nz: usize, rho_y: f64, rho_z: f64) -> Vec<Complex64> {
+    let mut y = x.to_vec();
+    let sz = (1.0 - rho_z * rho_z).max(0.0).sqrt();
+    for row in y.chunks_exact_mut(nz) {
+        for j in 1..nz {
+            row[j] = row[j - 1] * rho_z + row[j] * sz;
+        }
+    }
+    let sy = (1.0 - rho_y * rho_y).max(0.0).sqrt();
+    for i in 1..ny {
+        let (prev, cur) = y.split_at_mut(i * nz);
+        let prev = &prev[(i - 1) * nz..];
+        for (c, p) in cur[..nz].iter_mut().zip(prev) {
+            *c = *p * rho_y + *c * sy;
+        }
+    }
+    y
+}
+
 /// eta = c xi_a + sqrt(1 - c^2) xi_b with c clamped to [-1, 1] (counted in `info`).
 fn mix(xa: &[Complex64], xb: &[Complex64], c: &[f64], info: &mut FreqInfo) -> Vec<Complex64> {
     xa.iter()
@@ -432,10 +448,11 @@ fn mix(xa: &[Complex64], xb: &[Complex64], c: &[f64], info: &mut FreqInfo) -> Ve
 }
 
 /// Circulant tori tried in turn per frequency: the minimal embedding 2(n-1) per side, then 2x
-/// and 4x padded (long correlation at low frequency needs a larger torus).
+/// 4x and 8x padded (long correlation at low frequency needs a larger torus; an 8x torus at
+/// 32x32 costs ~50 ms per line, far less than a dense 1024 x 1024 factorisation).
 fn embeddings(ny: usize, nz: usize) -> Vec<Embedding> {
     let (my, mz) = ((2 * (ny - 1)).max(2), (2 * (nz - 1)).max(2));
-    [1, 2, 4]
+    [1, 2, 4, 8]
         .iter()
         .map(|&m| Embedding::new(m * my, m * mz))
         .collect()

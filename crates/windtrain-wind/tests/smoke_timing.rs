@@ -26,17 +26,3 @@ fn time_default_paths() {
         println!("{:?}", f.hub_statistics());
     }
 }
-
-#[test]
-#[ignore]
-fn write_sample_files() {
-    let cfg = WindConfig {
-        grid_ny: 6,
-        grid_nz: 7,
-        duration_s: 12.8,
-        ..WindConfig::default()
-    };
-    let f = generate(&cfg, &windtrain_core::Progress::new()).unwrap();
-    write_any(&f, std::path::Path::new("/tmp/wt_sample.npz")).unwrap();
-    write_any(&f, std::path::Path::new("/tmp/wt_sample.bts")).unwrap();
-}
