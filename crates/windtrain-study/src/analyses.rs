@@ -277,6 +277,11 @@ pub fn stiffness_grid(
     resume: bool,
     progress: &Progress,
 ) -> Result<StiffnessGrid, StudyError> {
+    if x_n_per_m.is_empty() || y_n_per_m.is_empty() {
+        return Err(StudyError::Data(
+            "stiffness grid: both axes need at least one value".into(),
+        ));
+    }
     let s = case_length(&with_effects(base, false, true, true));
     // Check both parameters exist before any work.
     s.with_values(&[
