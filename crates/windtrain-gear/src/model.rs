@@ -176,6 +176,7 @@ pub(crate) struct Spring {
 
 impl Spring {
     fn new(entries: &[(usize, f64)], k: f64, c: f64) -> Self {
+        debug_assert!(entries.len() <= 8);
         let mut s = Spring {
             idx: [0; 8],
             coef: [0.0; 8],

@@ -237,6 +237,39 @@ struct Rhs<'a> {
     linear: bool,
     /// Generator reference torque at the sun shaft (drivetrain), N m; None = T(t) / i.
     t_gen: Option<f64>,
+    /// The springs (at most 4 entries each), padded to exactly 4 with zero coefficients.
+    short: Vec<Short>,
+}
+
+/// A spring of at most 4 entries, padded (fixed-length loops).
+struct Short {
+    idx: [usize; 4],
+    coef: [f64; 4],
+    k: f64,
+    c: f64,
+    offset: f64,
+}
+
+fn shorten(m: &GearModel) -> Vec<Short> {
+    m.springs
+        .iter()
+        .map(|s| {
+            debug_assert!(s.len <= 4, "non-mesh springs have at most 4 entries");
+            let mut idx = [s.idx[0]; 4];
+            let mut coef = [0.0; 4];
+            for j in 0..s.len.min(4) {
+                idx[j] = s.idx[j];
+                coef[j] = s.coef[j];
+            }
+            Short {
+                idx,
+                coef,
+                k: s.k,
+                c: s.c,
+                offset: s.offset,
+            }
+        })
+        .collect()
 }
 
 impl Rhs<'_> {
@@ -251,15 +284,15 @@ impl Rhs<'_> {
             None => torque / m.geometry.ratio,
         };
         m.add_load(torque, t_out, a);
-        for s in &m.springs {
+        for s in &self.short {
             let mut d = -s.offset;
             let mut dd = 0.0;
-            for j in 0..s.len {
+            for j in 0..4 {
                 d += s.coef[j] * q[s.idx[j]];
                 dd += s.coef[j] * v[s.idx[j]];
             }
             let f = s.k * d + s.c * dd;
-            for j in 0..s.len {
+            for j in 0..4 {
                 a[s.idx[j]] -= f * s.coef[j];
             }
         }
@@ -397,6 +430,7 @@ fn run(
         minv: model.mass.iter().map(|m| 1.0 / m).collect(),
         cs: vec![(0.0, 0.0); nh],
         linear: model.peak_stiffness_factor() == 1.0 && !model.config.contact_loss,
+        short: shorten(model),
         t_gen: if model.layout.drivetrain {
             Some(
                 model
@@ -596,6 +630,7 @@ mod tests {
             cs: vec![(0.0, 0.0); m.harmonics()],
             linear: true,
             t_gen: None,
+            short: shorten(&m),
         };
         let mut a = vec![0.0; n];
         rhs.accel(t, 1e6, &q, &v, &mut a);
