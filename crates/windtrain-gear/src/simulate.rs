@@ -257,10 +257,9 @@ fn shorten(m: &GearModel) -> Vec<Short> {
             debug_assert!(s.len <= 4, "non-mesh springs have at most 4 entries");
             let mut idx = [s.idx[0]; 4];
             let mut coef = [0.0; 4];
-            for j in 0..s.len.min(4) {
-                idx[j] = s.idx[j];
-                coef[j] = s.coef[j];
-            }
+            let n = s.len.min(4);
+            idx[..n].copy_from_slice(&s.idx[..n]);
+            coef[..n].copy_from_slice(&s.coef[..n]);
             Short {
                 idx,
                 coef,
