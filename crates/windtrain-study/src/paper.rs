@@ -1151,25 +1151,32 @@ fn one_factor_section(
             .map(|r| r.sl.map(|v| v[k]).unwrap_or(f64::NAN))
             .collect()
     };
+    // Changes from the first row, so the model's and the paper's trends share one axis even
+    // though their levels differ.
+    let rel = |v: Vec<f64>| -> Vec<f64> {
+        let v0 = v.first().copied().unwrap_or(0.0);
+        v.into_iter().map(|x| x - v0).collect()
+    };
+    let px: Vec<f64> = paper.iter().map(|p| p.0).collect();
     let fig = line_plot(&LinePlot {
         title: format!(
-            "Table {table_no}: global load sharing against {}",
+            "Table {table_no}: change of SL from the first row against {}",
             t.parameter
         ),
         x_label: format!("{} ({unit})", t.parameter),
-        y_label: "SL (-)".into(),
+        y_label: "SL - SL(first row) (-)".into(),
         series: vec![
-            Series::new("SL_rp^L (model)", x.clone(), pick(0)),
-            Series::new("SL_sp^L (model)", x.clone(), pick(2)),
+            Series::new("SL_rp^L (model)", x.clone(), rel(pick(0))),
+            Series::new("SL_sp^L (model)", x.clone(), rel(pick(2))),
             Series::new(
                 "SL_rp^L (paper)",
-                paper.iter().map(|p| p.0).collect(),
-                paper.iter().map(|p| p.1).collect(),
+                px.clone(),
+                rel(paper.iter().map(|p| p.1).collect()),
             ),
             Series::new(
                 "SL_sp^L (paper)",
-                paper.iter().map(|p| p.0).collect(),
-                paper.iter().map(|p| p.2).collect(),
+                px,
+                rel(paper.iter().map(|p| p.2).collect()),
             ),
         ],
         log_x: false,
