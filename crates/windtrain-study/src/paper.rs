@@ -1181,6 +1181,16 @@ fn one_factor_section(
         ],
         log_x: false,
     });
+    let fig_model = line_plot(&LinePlot {
+        title: format!("Table {table_no}: this model alone against {}", t.parameter),
+        x_label: format!("{} ({unit})", t.parameter),
+        y_label: "SL - SL(first row) (-)".into(),
+        series: vec![
+            Series::new("SL_rp^L (model)", x.clone(), rel(pick(0))),
+            Series::new("SL_sp^L (model)", x.clone(), rel(pick(2))),
+        ],
+        log_x: false,
+    });
     let rp: Vec<Option<f64>> = t.rows.iter().map(|r| r.sl.map(|v| v[0])).collect();
     let spv: Vec<Option<f64>> = t.rows.iter().map(|r| r.sl.map(|v| v[2])).collect();
     let (what, paper_text) = if table_no == 3 {
@@ -1201,7 +1211,7 @@ fn one_factor_section(
             "one run per value, {}; case length from study.paper.",
             t.effects
         ),
-        figures: vec![fig],
+        figures: vec![fig, fig_model],
         tables: vec![table],
         paper_reports: paper_text.into(),
         verdicts: vec![
