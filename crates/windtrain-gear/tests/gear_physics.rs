@@ -398,6 +398,9 @@ fn lti_steady_state_matches_closed_form_and_rk4_is_fourth_order() {
         errs.push(orbit_error(&m, &orbit, &r));
     }
     let ratio = errs[0] / errs[1];
+    eprintln!(
+        "LTI orbit deviation at the automatic step {e_auto:.3e}; errors {errs:?}, ratio {ratio:.3}"
+    );
     // Asymptotic ratio 2^4 = 16; at h = limit / 4 the next term still contributes a few percent.
     assert!(
         (14.0..18.0).contains(&ratio),
@@ -474,21 +477,27 @@ fn planet_phasing_removes_the_predicted_lines() {
     };
     // Scale: the same line in the torque / x force of a single half mesh. The net sun values at
     // the allowed lines are small too (the light, torsionally free sun follows the errors almost
-    // quasi-statically), so suppressed lines are judged against the single-mesh scale (1e-5, ten
-    // times the integration error) and allowed lines must stand 10 times above that bound.
+    // quasi-statically), so suppressed lines are judged against the single-mesh scale. Measured:
+    // suppressed lines 2e-12..1e-10 of a single mesh once the start transient has decayed, the
+    // allowed ones 6 (torque: six sun meshes in phase) and 8.5 (radial); bound 1e-8.
     for l in 1..=6 {
         let t = line(&torque, l);
         let f = line(&fx, l).max(line(&fy, l));
         let (st, sf) = (line(&one_t, l), line(&one_f, l));
+        eprintln!(
+            "l = {l}: net torque / single mesh {:.3e}, net radial / single mesh {:.3e}",
+            t / st,
+            f / sf
+        );
         assert!(st > 0.0 && sf > 0.0);
         if l % 3 == 0 {
             assert!(
                 t > 1e-4 * st,
                 "torque line {l} must be present: {t:e} vs {st:e}"
             );
-            assert!(f < 1e-5 * sf, "radial line {l}: {f:e} vs {sf:e}");
+            assert!(f < 1e-8 * sf, "radial line {l}: {f:e} vs {sf:e}");
         } else {
-            assert!(t < 1e-5 * st, "torque line {l}: {t:e} vs {st:e}");
+            assert!(t < 1e-8 * st, "torque line {l}: {t:e} vs {st:e}");
             assert!(
                 f > 1e-4 * sf,
                 "radial line {l} must be present: {f:e} vs {sf:e}"
@@ -562,6 +571,7 @@ fn undamped_energy_change_equals_rk4_amplification() {
             .sum();
         let change = (e1 - e0) / e0;
         let want = (predicted - e0) / e0;
+        eprintln!("h = {frac} limit: energy change {change:.10e}, RK4 prediction {want:.10e}");
         // Round-off over 2000 steps of a 44-DOF system: 1e-9 relative to the initial energy.
         assert!(
             (change - want).abs() < 1e-9,
