@@ -37,6 +37,12 @@ K_RING = "gearbox.ring_support_n_per_m"
 ScenarioLike = Scenario | Mapping[str, Any] | None
 
 
+def _config_error(field: str, message: str) -> _native.ConfigError:
+    e = _native.ConfigError(message)
+    e.field = field  # type: ignore[attr-defined]  # as the native errors carry it
+    return e
+
+
 def _scenario(s: ScenarioLike) -> Scenario:
     if s is None:
         return Scenario()
@@ -73,7 +79,7 @@ def stiffness_grid(
     s = _scenario(scenario)
     paths = {"sun": K_SUN, "ring": K_RING}
     if x not in paths:
-        raise _native.ConfigError(f"x = {x!r} is not one of 'sun', 'ring'")
+        raise _config_error("x", f"x = {x!r} is not one of 'sun', 'ring'")
     p = s["study.paper"]
     default = _native.log_space(p["grid_min_n_per_m"], p["grid_max_n_per_m"], p["grid_points"])
     xs = default if x_n_per_m is None else np.asarray(x_n_per_m, dtype=np.float64)
@@ -141,7 +147,7 @@ def one_factor_table(
         elif parameter == "wind.tower_top_radius_m":
             values = p["tower_top_radii_m"]
         else:
-            raise _native.ConfigError(f"values: give the values to sweep {parameter!r} over")
+            raise _config_error("values", f"values: give the values to sweep {parameter!r} over")
     if effects is None:
         effects = (False, True, parameter == "wind.tower_top_radius_m")
     return _native.paper_one_factor_table(
