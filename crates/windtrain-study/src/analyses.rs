@@ -28,7 +28,7 @@ use crate::pipeline::{
     AeroSeries, GlobalLoadSharing, RunResult, aero_stage, gear_stage, run_scenario,
 };
 use crate::scenario::Scenario;
-use crate::sweep::{SweepCase, run_sweep};
+use crate::sweep::{SweepCase, check_base, run_sweep};
 
 /// Scenario path of the sun support stiffness, N/m.
 pub const K_SUN: &str = "gearbox.sun_support_n_per_m";
@@ -288,6 +288,9 @@ pub fn stiffness_grid(
         (x_parameter.to_string(), x_n_per_m[0]),
         (K_PLANET.to_string(), y_n_per_m[0]),
     ])?;
+    if let Some(d) = dir {
+        check_base(d, &s, resume)?;
+    }
     let (aero, _) = aero_stage(&s, &Progress::new())?;
     let mut cases = Vec::new();
     for (iy, y) in y_n_per_m.iter().enumerate() {
@@ -605,6 +608,9 @@ pub fn one_factor_table(
     let s = case_length(&with_effects(base, effects.0, effects.1, effects.2));
     if let Some(v) = values.first() {
         s.with_values(&[(parameter.to_string(), *v)])?;
+    }
+    if let Some(d) = dir {
+        check_base(d, &s, resume)?;
     }
     let cases: Vec<SweepCase> = values
         .iter()

@@ -11,7 +11,7 @@ use crate::error::StudyError;
 use crate::loadsharing::{Spread, spread};
 use crate::pipeline::{GlobalLoadSharing, RunResult, StageTiming, run_scenario};
 use crate::scenario::Scenario;
-use crate::sweep::{SweepCase, cartesian, run_sweep};
+use crate::sweep::{SweepCase, cartesian, check_base, run_sweep};
 use crate::timeseries::{TimeSeries, write_file, write_json};
 
 /// Statistics of one channel over the window after the transient.
@@ -187,6 +187,7 @@ pub fn run_scenario_sweep(
     progress: &Progress,
 ) -> Result<Vec<SweepRow>, StudyError> {
     windtrain_core::Validate::validate(scenario)?;
+    check_base(dir, scenario, resume)?;
     let cases: Vec<SweepCase> = cartesian(&scenario.study.sweep);
     let rows = run_sweep(&cases, Some(dir), resume, progress, |case, _| {
         let s = scenario.with_values(&case.values)?;

@@ -100,7 +100,8 @@ pub struct PaperResults {
 }
 
 /// Run the analyses in `only` (empty: all) on `base`. With `dir`, grid and table cases are
-/// written to `dir/cases/<analysis>/` as they complete and `resume` reuses them.
+/// written to `dir/<analysis>/cases/` as they complete and `resume` reuses them (after checking
+/// that `dir/<analysis>/base.json` holds the same scenario).
 pub fn run_paper(
     base: &Scenario,
     only: &[Analysis],
@@ -113,7 +114,7 @@ pub fn run_paper(
     let p = &base.study.paper;
     let t_all = Instant::now();
     let mut timing = PaperTiming::default();
-    let sub = |name: &str| dir.map(|d| d.join("cases").join(name));
+    let sub = |name: &str| dir.map(|d| d.join(name));
     let mut r = PaperResults {
         scenario: base.clone(),
         torque_revolution: None,

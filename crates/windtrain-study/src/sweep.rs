@@ -87,6 +87,30 @@ fn read_case<R: DeserializeOwned>(path: &Path, case: &SweepCase) -> Result<Optio
     Ok(Some(file.result))
 }
 
+/// Record the base `scenario` of a sweep in `dir/base.json`, or with `resume` check that the
+/// folder's cases were computed from the same base: the case files name only the swept values, so
+/// resuming with a changed base (another case length, another seed) would silently mix results.
+pub fn check_base<T: Serialize>(dir: &Path, base: &T, resume: bool) -> Result<(), StudyError> {
+    let path = dir.join("base.json");
+    let value = serde_json::to_value(base).map_err(|e| StudyError::io(&path, e))?;
+    if resume && path.exists() {
+        let text = std::fs::read_to_string(&path).map_err(|e| StudyError::io(&path, e))?;
+        let old: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| StudyError::Resume {
+                path: path.display().to_string(),
+                message: format!("unreadable ({e})"),
+            })?;
+        if old != value {
+            return Err(StudyError::Resume {
+                path: path.display().to_string(),
+                message: "the folder's cases were computed from a different scenario; use a fresh --out folder or drop --resume".into(),
+            });
+        }
+        return Ok(());
+    }
+    write_json(&path, &value)
+}
+
 /// Run every case with `run_case` in parallel (rayon, on the caller's pool).
 ///
 /// With `dir`, each result is written to `dir/cases/<id>.json` as soon as it is computed; with
@@ -217,6 +241,21 @@ mod tests {
             run_sweep(&other, Some(&dir), true, &p, work),
             Err(StudyError::Resume { .. })
         ));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn resume_refuses_a_folder_of_another_base() {
+        let dir = std::env::temp_dir().join(format!("wt-study-base-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        check_base(&dir, &1.0_f64, false).unwrap();
+        check_base(&dir, &1.0_f64, true).unwrap();
+        assert!(matches!(
+            check_base(&dir, &2.0_f64, true),
+            Err(StudyError::Resume { .. })
+        ));
+        // Without --resume a new base simply replaces the old one.
+        check_base(&dir, &2.0_f64, false).unwrap();
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
