@@ -377,18 +377,25 @@ pub fn solve_element(
     if e.vx_m_s <= V_TINY || e.vy_m_s <= V_TINY {
         return no_induction(c, e, polar, ElementStatus::NoInduction);
     }
-    // the last evaluation is kept so that the root's loads need no extra evaluation
-    let last = std::cell::Cell::new((f64::NAN, None::<Eval>));
+    // the last three evaluations are kept (Brent returns one of its bracket points), so that the
+    // root's loads usually need no extra evaluation
+    let cache = std::cell::Cell::new([(f64::NAN, None::<Eval>); 3]);
+    let slot = std::cell::Cell::new(0usize);
     let res = |phi: f64| {
         let ev = evaluate(c, e, polar, phi);
-        last.set((phi, Some(ev)));
+        let mut m = cache.get();
+        let k = slot.get();
+        m[k] = (phi, Some(ev));
+        cache.set(m);
+        slot.set((k + 1) % 3);
         ev.residual
     };
     let finish = |phi: f64, status: ElementStatus| {
-        let ev = match last.get() {
-            (p, Some(ev)) if p == phi => ev,
-            _ => evaluate(c, e, polar, phi),
-        };
+        let ev = cache
+            .get()
+            .iter()
+            .find_map(|&(p, ev)| if p == phi { ev } else { None })
+            .unwrap_or_else(|| evaluate(c, e, polar, phi));
         finish_with(c, e, polar, phi, ev, status)
     };
     let regions = [
