@@ -204,9 +204,11 @@ pub struct GearRun {
     pub mesh_force_n: Vec<Vec<f64>>,
     /// Time-varying load-sharing coefficient sl_i(t) (eq. 39), [mesh][sample]; NaN if unloaded.
     pub sl: Vec<Vec<f64>>,
-    /// Planet bearing force names `planet{n}_{L|R}_{radial|tangential|axial}`.
+    /// Bearing force names: planet bearings `planet{n}_{L|R}_{radial|tangential|axial}`, then the
+    /// grounded supports `support_{dof name}` (sun, ring and carrier x, y, z; ring torsion).
     pub bearing_names: Vec<String>,
-    /// Planet bearing forces, [bearing][sample], N.
+    /// Bearing and support spring forces k d + c d' (what the member exerts on its support or the
+    /// planet on the carrier, positive along the DOF), [bearing][sample], N (ring torsion: N m).
     pub bearing_force_n: Vec<Vec<f64>>,
     /// Global load sharing SL (eq. 40) over t >= transient_s.
     pub global: GlobalLoadSharing,
@@ -474,7 +476,9 @@ fn run(
     let bound = 1e3 * (q_scale + 10.0 * te_scale + 1e-6);
 
     let nm = model.meshes.len();
-    let nb = model.bearing.len();
+    // Grounded supports: every DOF with a diagonal stiffness.
+    let supports: Vec<usize> = (0..n).filter(|&i| model.diag_k[i] > 0.0).collect();
+    let nb = model.bearing.len() + supports.len();
     let cap = n_out + 1;
     let mut out_t = Vec::with_capacity(cap);
     let mut out_q: Vec<Vec<f64>> = (0..n).map(|_| Vec::with_capacity(cap)).collect();
@@ -499,6 +503,9 @@ fn run(
         for (o, &si) in out_b.iter_mut().zip(&model.bearing) {
             let s = &model.springs[si];
             o.push(s.k * (s.project(q) - s.offset) + s.c * s.project(v));
+        }
+        for (o, &i) in out_b[model.bearing.len()..].iter_mut().zip(&supports) {
+            o.push(model.diag_k[i] * q[i] + model.diag_c[i] * v[i]);
         }
         if t >= sim.transient_s - 1e-12 * dt_out {
             acc.add(&model.layout, &slbuf, loaded);
@@ -586,6 +593,10 @@ fn run(
                 bearing_names.push(format!("planet{}_{s}_{c}", p + 1));
             }
         }
+    }
+    let dof_names = lay.dof_names();
+    for &i in &supports {
+        bearing_names.push(format!("support_{}", dof_names[i]));
     }
     Ok(GearRun {
         time_s: out_t,

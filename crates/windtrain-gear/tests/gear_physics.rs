@@ -709,3 +709,25 @@ fn soft_supports_under_a_ramp_are_not_mistaken_for_divergence() {
     let defl = r.bearing_force_n[1].last().unwrap().abs() / 1e6;
     assert!(defl > 0.1, "{defl}");
 }
+
+#[test]
+fn ring_support_reacts_the_ring_torque() {
+    // Held ring: its torsional supports carry T_c (1 - 1/i). Support and bearing outputs are the
+    // spring force k d + c d', i.e. what the member exerts on its support: the planets drag the
+    // ring forward, so the ring pushes its support forward with +T_c (1 - 1/i).
+    let m = GearModel::new(&clean()).unwrap();
+    let sim = GearSimConfig {
+        duration_s: 0.05,
+        transient_s: 0.0,
+        ..Default::default()
+    };
+    let r = simulate(&m, &TorqueSeries::constant(T_NOM), &sim, &Progress::new()).unwrap();
+    let col = |name: &str| r.bearing_names.iter().position(|n| n == name).unwrap();
+    let last = r.time_s.len() - 1;
+    let reaction = r.bearing_force_n[col("support_ring_L_theta")][last]
+        + r.bearing_force_n[col("support_ring_R_theta")][last];
+    let want = T_NOM * (1.0 - 1.0 / m.geometry.ratio);
+    // Started in static equilibrium under a constant torque: the run stays there (1e-9).
+    assert!((reaction / want - 1.0).abs() < 1e-9, "{reaction} vs {want}");
+    assert_eq!(r.bearing_names.len(), 6 * 3 + 6 + 8 + 3);
+}
