@@ -243,6 +243,12 @@ fn shear_gives_3p_ripple_with_maximum_when_a_blade_points_up() {
     // blade 1 torque peaks at the top (1P cosine positive) and the 3P ripple is small (< 1 %)
     assert!(c1 > 0.0 && s1.abs() < 1e-6 * c1);
     assert!(c3 < 0.01 * mean);
+    // more thrust above the hub than below: a positive mean nodding moment about +y
+    // (r x F with r = (0, 0, z > 0), F = (F_x > 0, 0, 0) gives +y); the mean yaw moment cancels
+    // over a turn because the shear is symmetric in y and the sampled azimuths are symmetric
+    let my = ts.hub_moment_y_n_m.iter().sum::<f64>() / ts.len() as f64;
+    let mz = ts.hub_moment_z_n_m.iter().sum::<f64>() / ts.len() as f64;
+    assert!(my > 0.0 && mz.abs() < 1e-6 * my, "{my} {mz}");
 }
 
 /// Uniform wind with a Gaussian deficit behind a tower below the hub (a tower-shadow stand-in).
