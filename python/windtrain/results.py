@@ -13,7 +13,7 @@ Array layouts:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -28,6 +28,12 @@ if TYPE_CHECKING:  # pragma: no cover - typing only
 Array = npt.NDArray[np.float64]
 
 SIDES = ("left", "right")
+
+
+def _split(cls: type, d: dict[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Known fields of a dataclass and the rest (fields the Rust side added since)."""
+    names = {f.name for f in fields(cls)} - {"extra"}
+    return {k: v for k, v in d.items() if k in names}, {k: v for k, v in d.items() if k not in names}
 
 
 def _import(name: str, extra: str) -> Any:
@@ -55,10 +61,13 @@ class AeroSeries:
     """Aerodynamic power, W."""
     hub_mean_speed_m_s: float
     """Mean wind speed at hub height of the field, m/s."""
+    extra: dict[str, Any] = field(default_factory=dict)
+    """Outputs of newer Rust versions not listed above, by their Rust field name."""
 
     @classmethod
     def _from_native(cls, d: dict[str, Any]) -> AeroSeries:
-        return cls(**d)
+        known, rest = _split(cls, d)
+        return cls(**known, extra=rest)
 
     def __getitem__(self, key: str) -> Any:
         # Mapping access, so an AeroSeries can be handed back to the native gear stage.
@@ -115,10 +124,13 @@ class GearSeries:
     """Unit of each displacement channel."""
     step_s: float
     """RK4 step used, s."""
+    extra: dict[str, Any] = field(default_factory=dict)
+    """Outputs of newer Rust versions not listed above, by their Rust field name."""
 
     @classmethod
     def _from_native(cls, d: dict[str, Any]) -> GearSeries:
-        return cls(**d)
+        known, rest = _split(cls, d)
+        return cls(**known, extra=rest)
 
     @property
     def n_planets(self) -> int:
