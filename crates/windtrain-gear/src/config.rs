@@ -305,31 +305,6 @@ impl Validate for GearboxConfig {
             for (i, a) in self.planet_angles_deg.iter().enumerate() {
                 in_range(&format!("planet_angles_deg[{i}]"), *a, -360.0, 720.0, "deg")?;
             }
-            // Planets must not overlap: adjacent centres at least one tip diameter apart.
-            let mut ang: Vec<f64> = self.planet_angles_rad();
-            ang.sort_by(|a, b| a.total_cmp(b));
-            let rc = self.normal_module_m / self.helix_angle_deg.to_radians().cos()
-                * (self.sun_teeth + self.planet_teeth) as f64
-                / 2.0;
-            let tip = self.normal_module_m / self.helix_angle_deg.to_radians().cos()
-                * self.planet_teeth as f64
-                + 2.0 * self.normal_module_m;
-            for i in 0..ang.len() {
-                let next = if i + 1 < ang.len() {
-                    ang[i + 1]
-                } else {
-                    ang[0] + 2.0 * std::f64::consts::PI
-                };
-                let chord = 2.0 * rc * ((next - ang[i]) / 2.0).sin();
-                if chord < tip {
-                    return Err(ConfigError::inconsistent(
-                        &["planet_angles_deg"],
-                        format!(
-                            "adjacent planets overlap: centre distance {chord:.4} m < tip diameter {tip:.4} m"
-                        ),
-                    ));
-                }
-            }
         }
         positive("normal_module_m", self.normal_module_m, "m")?;
         in_range("helix_angle_deg", self.helix_angle_deg, 0.0, 45.0, "deg")?;
@@ -340,6 +315,31 @@ impl Validate for GearboxConfig {
             30.0,
             "deg",
         )?;
+        // Planets must not overlap: adjacent centres at least one tip diameter apart.
+        let mut ang: Vec<f64> = self.planet_angles_rad();
+        ang.sort_by(|a, b| a.total_cmp(b));
+        let rc = self.normal_module_m / self.helix_angle_deg.to_radians().cos()
+            * (self.sun_teeth + self.planet_teeth) as f64
+            / 2.0;
+        let tip = self.normal_module_m / self.helix_angle_deg.to_radians().cos()
+            * self.planet_teeth as f64
+            + 2.0 * self.normal_module_m;
+        for i in 0..ang.len() {
+            let next = if i + 1 < ang.len() {
+                ang[i + 1]
+            } else {
+                ang[0] + 2.0 * std::f64::consts::PI
+            };
+            let chord = 2.0 * rc * ((next - ang[i]) / 2.0).sin();
+            if chord < tip {
+                return Err(ConfigError::inconsistent(
+                    &["planet_count", "planet_angles_deg"],
+                    format!(
+                        "adjacent planets overlap: centre distance {chord:.4} m < tip diameter {tip:.4} m"
+                    ),
+                ));
+            }
+        }
         positive("sun_mass_kg", self.sun_mass_kg, "kg")?;
         positive("planet_mass_kg", self.planet_mass_kg, "kg")?;
         positive("ring_mass_kg", self.ring_mass_kg, "kg")?;
@@ -558,6 +558,15 @@ mod tests {
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("assemble"), "{e}");
+        let c = GearboxConfig {
+            planet_count: 6,
+            sun_teeth: 20,
+            planet_teeth: 40,
+            ring_teeth: 100,
+            ..Default::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("overlap"), "{e}");
         let c = GearboxConfig {
             planet_count: 1,
             ..Default::default()

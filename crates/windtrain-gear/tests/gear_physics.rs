@@ -19,12 +19,13 @@ fn clean() -> GearboxConfig {
     }
 }
 
-/// Teeth 20/40/100 assemble for N = 3, 4, 5, 6 ((20 + 100) / N integer).
+/// Teeth 40/20/80 assemble for N = 3, 4, 5, 6 ((40 + 80) / N integer) and the small planets do
+/// not overlap up to N = 6.
 fn generic(n: usize, k_support: f64, first_error_m: f64) -> GearboxConfig {
     let mut c = GearboxConfig {
-        sun_teeth: 20,
-        planet_teeth: 40,
-        ring_teeth: 100,
+        sun_teeth: 40,
+        planet_teeth: 20,
+        ring_teeth: 80,
         planet_count: n,
         te_sun_planet_m: vec![],
         te_ring_planet_m: vec![],
