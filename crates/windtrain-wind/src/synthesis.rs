@@ -263,25 +263,35 @@ impl Setup {
         let n = ny * nz;
         let ry: Vec<f64> = (0..3).map(|c| self.rho(c, f, 0)).collect();
         let rz: Vec<f64> = (0..3).map(|c| self.rho(c, f, 1)).collect();
-        let fy: Vec<Vec<f64>> = ry.iter().map(|&r| kms_factor(r, ny)).collect();
-        let fz: Vec<Vec<f64>> = rz.iter().map(|&r| kms_factor(r, nz)).collect();
         let out0 = ar1_apply(xa, ny, nz, ry[0], rz[0]);
         let out1 = ar1_apply(xv, ny, nz, ry[1], rz[1]);
-        // uw weights: (My (x) Mz) c = r with My = Ly_u o Ly_w, Mz = Lz_u o Lz_w.
-        let my: Vec<f64> = fy[0].iter().zip(&fy[2]).map(|(a, b)| a * b).collect();
-        let mz: Vec<f64> = fz[0].iter().zip(&fz[2]).map(|(a, b)| a * b).collect();
-        // R[iy][iz] = r[iz]; C = My^-1 R Mz^-T: solve columns with My, then rows with Mz.
-        let mut cm = vec![0.0; n];
-        let mut col = vec![0.0; ny];
-        for iz in 0..nz {
-            col.iter_mut().for_each(|v| *v = r[iz]);
-            lower_solve(&my, ny, &mut col);
-            for iy in 0..ny {
-                cm[iy * nz + iz] = col[iy];
+        // uw weights: (My (x) Mz) c = r with My = Ly_u o Ly_w, Mz = Lz_u o Lz_w. For KMS factors
+        // M_i0 = q^i, M_ik = q^(i-k) t (k >= 1) with q = rho_u rho_w, t = s_u s_w, whose inverse is
+        // the recursion c_0 = r_0, c_i = (r_i - q r_(i-1)) / t. C = My^-1 R Mz^-T with R[iy][iz] = r[iz].
+        let mut cm: Vec<f64> = (0..n).map(|p| r[p % nz]).collect();
+        let inv = |rho_u: f64, rho_w: f64| {
+            let q = rho_u * rho_w;
+            let t = ((1.0 - rho_u * rho_u) * (1.0 - rho_w * rho_w))
+                .max(0.0)
+                .sqrt();
+            (q, t)
+        };
+        let (qz, tz) = inv(rz[0], rz[2]);
+        for row in cm.chunks_exact_mut(nz) {
+            for j in (1..nz).rev() {
+                row[j] = if tz > 0.0 {
+                    (row[j] - qz * row[j - 1]) / tz
+                } else {
+                    0.0
+                };
             }
         }
-        for iy in 0..ny {
-            lower_solve(&mz, nz, &mut cm[iy * nz..(iy + 1) * nz]);
+        let (qy, ty) = inv(ry[0], ry[2]);
+        for i in (1..ny).rev() {
+            for j in 0..nz {
+                let v = cm[i * nz + j] - qy * cm[(i - 1) * nz + j];
+                cm[i * nz + j] = if ty > 0.0 { v / ty } else { 0.0 };
+            }
         }
         let eta = mix(xa, xb, &cm, info);
         let out2 = ar1_apply(&eta, ny, nz, ry[2], rz[2]);
@@ -393,20 +403,6 @@ impl Setup {
         }
         Some(out)
     }
-}
-
-/// Closed-form Cholesky factor of the n x n KMS matrix rho^|i-j| (row-major, lower):
-/// L_i0 = rho^i, L_ik = rho^(i-k) sqrt(1 - rho^2) for 1 <= k <= i.
-fn kms_factor(rho: f64, n: usize) -> Vec<f64> {
-    let s = (1.0 - rho * rho).max(0.0).sqrt();
-    let mut l = vec![0.0; n * n];
-    for i in 0..n {
-        l[i * n] = rho.powi(i as i32);
-        for k in 1..=i {
-            l[i * n + k] = rho.powi((i - k) as i32) * s;
-        }
-    }
-    l
 }
 
 /// (L_y (x) L_z) x for KMS factors, applied as the AR(1) recursion x_i = rho x_(i-1) + s e_i
