@@ -25,7 +25,14 @@ pub struct Polar {
     pub cl: Vec<f64>,
     /// Drag coefficient at each angle, - (>= 0).
     pub cd: Vec<f64>,
+    /// Start index of the table interval for each of `LOOKUP_BINS` equal angle bins over
+    /// [-pi, pi) (an accelerator for `coefficients`; checked on use, so a table edited through
+    /// the public fields is still interpolated correctly, by binary search).
+    lookup: Vec<u32>,
 }
+
+/// Number of equal-width angle bins of the lookup accelerator (0.35 deg each).
+const LOOKUP_BINS: usize = 1024;
 
 impl Polar {
     /// A validated polar from tables in radians.
@@ -35,13 +42,20 @@ impl Polar {
         cl: Vec<f64>,
         cd: Vec<f64>,
     ) -> Result<Self, AeroError> {
-        let p = Polar {
+        let mut p = Polar {
             name: name.into(),
             alpha_rad,
             cl,
             cd,
+            lookup: Vec::new(),
         };
         p.validate()?;
+        p.lookup = (0..LOOKUP_BINS)
+            .map(|k| {
+                let a = -PI + 2.0 * PI * k as f64 / LOOKUP_BINS as f64;
+                p.alpha_rad.partition_point(|&v| v <= a).saturating_sub(1) as u32
+            })
+            .collect();
         Ok(p)
     }
 
@@ -131,8 +145,18 @@ impl Polar {
         if a >= x[n - 1] {
             return (self.cl[n - 1], self.cd[n - 1]);
         }
-        // first index with x[i] > a, in 1..n
-        let i = x.partition_point(|&v| v <= a);
+        // first index i with x[i] > a (in 1..n): from the bin's start index, else binary search
+        let bin = (((a + PI) / (2.0 * PI)) * LOOKUP_BINS as f64) as usize;
+        let mut i = match self.lookup.get(bin) {
+            Some(&j) if (j as usize) < n && x[j as usize] <= a => j as usize + 1,
+            _ => x.partition_point(|&v| v <= a),
+        };
+        while i < n - 1 && x[i] <= a {
+            i += 1;
+        }
+        if !(x[i - 1] <= a && a < x[i]) {
+            i = x.partition_point(|&v| v <= a);
+        }
         let (x0, x1) = (x[i - 1], x[i]);
         let t = (a - x0) / (x1 - x0);
         (
@@ -194,6 +218,45 @@ mod tests {
         // 365 deg wraps to 5 deg
         let (cl2, _) = p.coefficients(365f64.to_radians());
         assert!((cl2 - 0.5).abs() < 1e-9);
+    }
+
+    #[test]
+    fn accelerated_lookup_equals_plain_linear_interpolation() {
+        // a non-uniform table (dense near 0, 3 rows elsewhere), queried on 20001 angles: the
+        // bin accelerator must give exactly the interpolation found by a linear scan
+        let mut a = vec![-180.0, -90.0];
+        let mut x = -20.0;
+        while x <= 20.0 {
+            a.push(x);
+            x += 0.37;
+        }
+        a.extend([90.0, 180.0]);
+        let cl: Vec<f64> = a
+            .iter()
+            .map(|d: &f64| (d.to_radians() * 2.0).sin())
+            .collect();
+        let cd: Vec<f64> = a
+            .iter()
+            .map(|d: &f64| 0.01 + d.to_radians().sin().powi(2))
+            .collect();
+        let mut p = Polar::from_degrees("n", &a, cl, cd).unwrap();
+        let check = |p: &Polar| {
+            for k in 0..=20000 {
+                let q = -PI + 2.0 * PI * k as f64 / 20000.0;
+                let x = &p.alpha_rad;
+                let mut i = 1;
+                while i < x.len() - 1 && x[i] <= q {
+                    i += 1;
+                }
+                let t = ((q - x[i - 1]) / (x[i] - x[i - 1])).clamp(0.0, 1.0);
+                let want = p.cl[i - 1] + t * (p.cl[i] - p.cl[i - 1]);
+                assert!((p.coefficients(q).0 - want).abs() < 1e-12, "{q}");
+            }
+        };
+        check(&p);
+        // editing the public table afterwards stays correct (the accelerator is verified)
+        p.alpha_rad[5] -= 0.001;
+        check(&p);
     }
 
     #[test]
