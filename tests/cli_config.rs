@@ -1,6 +1,8 @@
 //! The command-line conventions every command keeps: strict configuration files, `--set`
 //! overrides validated like the file, one-line errors and non-zero exit codes.
 
+#![allow(clippy::unwrap_used)] // test helpers: a failed write is a failed test
+
 use std::process::Command;
 
 fn windtrain() -> Command {
