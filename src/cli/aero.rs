@@ -398,6 +398,8 @@ struct AeroSummary {
     elements_converged: u64,
     elements_fallback: u64,
     elements_no_valid_phi: u64,
+    /// The first no-valid-phi elements with time and position (at most 20).
+    first_no_valid_phi: Vec<windtrain_aero::NoValidPhiEvent>,
     wall_s: f64,
 }
 
@@ -514,6 +516,7 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
         elements_converged: ts.n_converged.iter().map(|&x| x as u64).sum(),
         elements_fallback: ts.n_fallback.iter().map(|&x| x as u64).sum(),
         elements_no_valid_phi: ts.n_no_valid_phi.iter().map(|&x| x as u64).sum(),
+        first_no_valid_phi: ts.no_valid_phi_events.iter().take(20).copied().collect(),
         wall_s,
     };
     let js = serde_json::to_string_pretty(&s).map_err(CliError::failed)?;
