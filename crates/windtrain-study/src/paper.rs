@@ -43,6 +43,8 @@ pub struct PaperTiming {
     pub wind_bins: f64,
     /// Everything, s.
     pub total: f64,
+    /// Worker threads of the pool the analyses ran on.
+    pub threads: usize,
 }
 
 /// The analyses `windtrain paper` can run (`--only`).
@@ -202,6 +204,7 @@ pub fn run_paper(
         timing.wind_bins = t.elapsed().as_secs_f64();
     }
     timing.total = t_all.elapsed().as_secs_f64();
+    timing.threads = rayon::current_num_threads();
     r.timing_s = timing;
     Ok(r)
 }
@@ -1407,7 +1410,7 @@ pub fn write_paper(r: &PaperResults, dir: &Path) -> Result<(), StudyError> {
         ),
         format!(
             "Run: windtrain {}, {} s runs at seed {}, {} x {} stiffness grids, {} threads. Wall time {:.1} s (figs 9-11 {:.1} s, grids {:.1} s, effect runs {:.1} s, tables {:.1} s, seeds {:.1} s, wind bins {:.1} s).",
-            env!("CARGO_PKG_VERSION"), r.scenario.simulation.duration_s, r.scenario.simulation.seed, r.scenario.study.paper.grid_points, r.scenario.study.paper.grid_points, rayon::current_num_threads(),
+            env!("CARGO_PKG_VERSION"), r.scenario.simulation.duration_s, r.scenario.simulation.seed, r.scenario.study.paper.grid_points, r.scenario.study.paper.grid_points, t.threads,
             t.total, t.torque_revolution, t.stiffness_sweeps, t.effect_runs, t.tables, t.seeds, t.wind_bins
         ),
     ];
