@@ -112,3 +112,46 @@ fn bad_input_is_one_line_with_nonzero_exit() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("turbine.pitch_deg"));
 }
+
+#[test]
+fn aero_runs_through_a_bts_file_from_the_wind_stage() {
+    let dir = tempfile::tempdir().unwrap();
+    let bts = dir.path().join("f.bts");
+    let out = windtrain()
+        .args([
+            "wind",
+            "--grid",
+            "8x8",
+            "--duration-s",
+            "20",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&bts)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let run = dir.path().join("run");
+    let out = windtrain()
+        .args(["aero", "--duration-s", "5", "--format", "json", "--wind"])
+        .arg(&bts)
+        .arg("--out")
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["samples"].as_u64().unwrap(), 501);
+    assert!(v["wind"].as_str().unwrap().contains("f.bts"));
+    // turbulent torque at 11 m/s mean: the paper rotor's steady 1.06 MN m within 30 %
+    let q = v["mean_torque_n_m"].as_f64().unwrap();
+    assert!((q / 1.057e6 - 1.0).abs() < 0.3, "{q}");
+}

@@ -146,7 +146,7 @@ struct TableArgs {
 pub struct AeroArgs {
     #[command(flatten)]
     turbine: TurbineOpts,
-    /// TurbSim `.bts` wind file (not yet readable: the wind stage has no .bts reader yet).
+    /// TurbSim `.bts` wind file (instead of generating a field; it carries no tower shadow).
     #[arg(long, value_name = "FILE.bts")]
     wind: Option<PathBuf>,
     /// Hub-height mean wind speed of the generated field, m/s (sets wind.mean_speed_m_s).
@@ -386,6 +386,7 @@ fn run_table(a: TableArgs) -> CliResult {
 #[derive(Serialize)]
 struct AeroSummary {
     out: String,
+    wind: String,
     turbine: String,
     samples: usize,
     dt_s: f64,
@@ -405,13 +406,6 @@ struct AeroSummary {
 
 /// Run `windtrain aero`.
 pub fn run_aero(a: AeroArgs) -> CliResult {
-    if let Some(w) = &a.wind {
-        return Err(CliError::input(format!(
-            "--wind {}: reading TurbSim .bts files is not available yet (the wind stage has no \
-             .bts reader); generate the field instead with --config/--set wind.*",
-            w.display()
-        )));
-    }
     let mut cfg: AeroCliConfig = a.common.load()?;
     a.turbine.apply(&mut cfg.turbine);
     if let Some(v) = a.wind_speed_m_s {
@@ -447,7 +441,17 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
     std::fs::create_dir_all(&a.out)
         .map_err(|e| CliError::failed(format!("cannot create {}: {e}", a.out.display())))?;
     let t0 = std::time::Instant::now();
+    let bts = match &a.wind {
+        Some(w) => Some(
+            windtrain_wind::read_bts(w)
+                .map_err(|e| CliError::input(format!("--wind {}: {e}", w.display())))?,
+        ),
+        None => None,
+    };
     let ts = a.common.run_with_progress("wind + rotor", |p| {
+        if let Some(field) = &bts {
+            return simulate(&t, field, &cfg.aero, p).map_err(aero_err);
+        }
         let field = windtrain_wind::generate(&cfg.wind, p)
             .map_err(|e| CliError::input(format!("wind: {e}")))?;
         p.set_total(0);
@@ -502,8 +506,18 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
     let q = &ts.hub_torque_n_m;
     let mean = q.iter().sum::<f64>() / n;
     let std = (q.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
+    let source = match (&a.wind, &bts) {
+        (Some(w), Some(b)) => format!(
+            "{} (hub height {} m in the file, turbine {} m; no tower shadow in .bts)",
+            w.display(),
+            b.hub_height_m,
+            t.hub_height_m
+        ),
+        _ => "generated field (wind section)".to_string(),
+    };
     let s = AeroSummary {
         out: a.out.display().to_string(),
+        wind: source.clone(),
         turbine: t.name.clone(),
         samples: ts.len(),
         dt_s: cfg.aero.dt_s,
@@ -522,7 +536,7 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
     let js = serde_json::to_string_pretty(&s).map_err(CliError::failed)?;
     std::fs::write(a.out.join("summary.json"), js)?;
     let text = format!(
-        "wrote {} ({} samples, dt {} s) for {}: hub torque mean {:.4} MN m, std {:.1} kN m, range {:.4}..{:.4} MN m; mean power {:.3} MW; elements no valid phi: {}; {:.2} s",
+        "wind: {source}\nwrote {} ({} samples, dt {} s) for {}: hub torque mean {:.4} MN m, std {:.1} kN m, range {:.4}..{:.4} MN m; mean power {:.3} MW; elements no valid phi: {}; {:.2} s",
         path.display(),
         s.samples,
         s.dt_s,
