@@ -545,6 +545,26 @@ mod tests {
     }
 
     #[test]
+    fn sim_config_rejects_empty_window_and_bad_step() {
+        let s = GearSimConfig {
+            duration_s: 1.0,
+            transient_s: 1.0,
+            ..Default::default()
+        };
+        assert!(s.validate().unwrap_err().to_string().contains("transient_s"));
+        let s = GearSimConfig {
+            step_s: Some(-1e-5),
+            ..Default::default()
+        };
+        assert!(s.validate().unwrap_err().to_string().contains("step_s"));
+        let s = GearSimConfig {
+            output_rate_hz: f64::NAN,
+            ..Default::default()
+        };
+        assert!(s.validate().unwrap_err().to_string().contains("output_rate_hz"));
+    }
+
+    #[test]
     fn bad_teeth_and_counts_are_named() {
         let c = GearboxConfig {
             ring_teeth: 105,
