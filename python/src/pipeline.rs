@@ -180,16 +180,27 @@ fn case_load_sharing(
 /// Sweep a scenario over the Cartesian product of `axes` (`{"dotted.path": [values...]}`, first
 /// axis slowest) in parallel; each case's global load sharing. When every swept parameter is
 /// under `gearbox.`, the wind and rotor stages run once and their hub torque drives every case (the
-/// paper's Figs. 12-15).
+/// paper's Figs. 12-15). With `out`, each case's result is written to `out/cases/<id>.json` as it
+/// finishes; with `resume` too, finished cases are read back instead of recomputed (so a sweep
+/// stopped by Ctrl-C continues where it stopped).
 #[pyfunction]
-#[pyo3(signature = (scenario, axes, *, n_threads = None, progress = false))]
+#[pyo3(signature = (scenario, axes, *, out = None, resume = false, n_threads = None, progress = false))]
+#[allow(clippy::too_many_arguments)] // plain inputs, each a distinct knob
 pub fn sweep<'py>(
     py: Python<'py>,
     scenario: Option<&Bound<'py, PyAny>>,
     axes: &Bound<'py, PyDict>,
+    out: Option<std::path::PathBuf>,
+    resume: bool,
     n_threads: Option<i64>,
     progress: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if resume && out.is_none() {
+        return Err(config_error(
+            Some("resume"),
+            "resume=True needs out= (the folder to resume from)",
+        ));
+    }
     let base = PyScenario::extract_arg(scenario, "scenario")?;
     let mut axis_list = Vec::new();
     for (k, v) in axes.iter() {
@@ -228,7 +239,7 @@ pub fn sweep<'py>(
         } else {
             None
         };
-        run_sweep(&cases, None, false, p, |case, p| {
+        run_sweep(&cases, out.as_deref(), resume, p, |case, p| {
             case_load_sharing(&scenarios[case.index], aero.as_ref(), p)
         })
     })?

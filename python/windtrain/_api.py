@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping
 from typing import Any
 
@@ -63,6 +64,8 @@ def sweep(
     scenario: ScenarioLike,
     axes: Mapping[str, npt.ArrayLike],
     *,
+    out: str | os.PathLike[str] | None = None,
+    resume: bool = False,
     n_threads: int | None = None,
     progress: bool = False,
 ) -> SweepResult:
@@ -71,7 +74,18 @@ def sweep(
 
     When every swept parameter is under ``gearbox.``, the wind and rotor stages run once and their
     torque drives every case (the paper's Figs. 12-15). Ctrl-C stops before the next case.
+
+    With ``out``, each finished case is written to ``out/cases/<id>.json`` at once; with
+    ``resume=True`` too, cases already there are read back instead of recomputed, so a sweep
+    interrupted by Ctrl-C continues where it stopped.
     """
     return SweepResult._from_native(
-        _native.sweep(_scn(scenario), dict(axes), n_threads=n_threads, progress=progress)
+        _native.sweep(
+            _scn(scenario),
+            dict(axes),
+            out=out,
+            resume=resume,
+            n_threads=n_threads,
+            progress=progress,
+        )
     )

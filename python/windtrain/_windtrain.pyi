@@ -286,6 +286,8 @@ def sweep(
     scenario: Scenario | dict[str, Any] | None,
     axes: dict[str, _ArrayLike],
     *,
+    out: str | os.PathLike[str] | None = None,
+    resume: bool = False,
     n_threads: int | None = None,
     progress: bool = False,
 ) -> dict[str, Any]: ...

@@ -146,3 +146,16 @@ def test_scenario_argument_forms(tiny):
     with pytest.raises(windtrain.ConfigError, match="scenario must be"):
         windtrain.run_scenario(3)  # type: ignore[arg-type]
     assert json.loads(json.dumps(windtrain.default_scenario())) == Scenario().to_dict()
+
+
+def test_sweep_resumes_from_its_folder(tiny, tmp_path):
+    axes = {"gearbox.ring_support_n_per_m": [1e8, 1e9]}
+    first = windtrain.sweep(tiny, axes, out=tmp_path)
+    files = sorted((tmp_path / "cases").glob("*.json"))
+    assert len(files) == 2
+    # Resuming reads the finished cases back: the same numbers.
+    again = windtrain.sweep(tiny, axes, out=tmp_path, resume=True)
+    assert again.load_sharing == first.load_sharing
+    with pytest.raises(windtrain.ConfigError) as e:
+        windtrain.sweep(tiny, axes, resume=True)
+    assert e.value.field == "resume"
