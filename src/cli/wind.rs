@@ -46,16 +46,16 @@ pub struct Args {
     #[arg(long, value_name = "WxH")]
     size_m: Option<String>,
     /// Hub height, m.
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", allow_hyphen_values = true)]
     hub_height_m: Option<f64>,
     /// Length of the series, s (the field is periodic with this period).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
     duration_s: Option<f64>,
     /// Time step, s.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", allow_hyphen_values = true)]
     dt_s: Option<f64>,
     /// Mean wind speed at hub height, m/s.
-    #[arg(long, value_name = "M/S")]
+    #[arg(long, value_name = "M/S", allow_hyphen_values = true)]
     mean_speed_m_s: Option<f64>,
     /// Spectrum: `paper` (eq. 26, u_* scaled, with uw) or `iec` (IEC 61400-1 Ed. 3 Kaimal).
     #[arg(long, value_name = "MODEL")]
@@ -76,7 +76,7 @@ pub struct Args {
     #[arg(long, value_name = "ALPHA", allow_hyphen_values = true)]
     shear_exponent: Option<f64>,
     /// Refuse fields whose memory estimate exceeds this, MiB (default: available memory).
-    #[arg(long, value_name = "MIB")]
+    #[arg(long, value_name = "MIB", allow_hyphen_values = true)]
     memory_limit_mib: Option<f64>,
     /// Write a non-periodic `.bts` (file ID 7) instead of periodic (ID 8).
     #[arg(long)]

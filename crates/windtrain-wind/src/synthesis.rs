@@ -110,7 +110,10 @@ pub fn memory_estimate_bytes(cfg: &WindConfig, threads: usize) -> f64 {
         Path::Circulant => 16.0 * 4.0 * n * 16.0,
         Path::Kronecker | Path::Diagonal => 16.0 * n * 16.0,
     };
-    output + spectral + fft_temp + threads as f64 * per_thread
+    // Process baseline (binary, allocator, thread stacks): measured ~35 MiB above the sum of the
+    // buffers at 32x32 x 6000 steps (201 MB peak RSS against 166 MiB of buffers).
+    let baseline = 32.0 * 1048576.0;
+    baseline + output + spectral + fft_temp + threads as f64 * per_thread
 }
 
 fn memory_limit_bytes(cfg: &WindConfig) -> f64 {
