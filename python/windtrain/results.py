@@ -74,7 +74,8 @@ class AeroSeries:
         return getattr(self, key)
 
     def to_dataframe(self) -> pd.DataFrame:
-        """Time-indexed table: azimuth (deg), hub and blade torques, thrust, power."""
+        """Time-indexed table: azimuth (deg), hub and blade torques, thrust, power; units in
+        ``df.attrs["units"]``."""
         pd = _import("pandas", "pandas")
         cols: dict[str, Array] = {
             "azimuth_deg": np.degrees(self.azimuth_rad),
@@ -84,7 +85,10 @@ class AeroSeries:
             cols[f"blade{b + 1}_torque_n_m"] = v
         cols["thrust_n"] = self.thrust_n
         cols["power_w"] = self.power_w
-        return pd.DataFrame(cols, index=pd.Index(self.time_s, name="time_s"))
+        df = pd.DataFrame(cols, index=pd.Index(self.time_s, name="time_s"))
+        df.attrs["units"] = {"time_s": "s", "azimuth_deg": "deg", "thrust_n": "N", "power_w": "W",
+                             **{c: "N m" for c in cols if c.endswith("_n_m")}}
+        return df
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset with dims ``time`` and ``blade``; ``units`` attrs on every variable."""
@@ -138,7 +142,8 @@ class GearSeries:
         return int(self.sun_planet_force_n.shape[1])
 
     def to_dataframe(self) -> pd.DataFrame:
-        """Time-indexed table with columns like the CLI's CSV: ``Fsp1_L``, ``sl_rp2_R``, ..."""
+        """Time-indexed table with columns like the CLI's CSV: ``Fsp1_L``, ``sl_rp2_R``, ...;
+        units in ``df.attrs["units"]``."""
         pd = _import("pandas", "pandas")
         cols: dict[str, Array] = {}
         for name, a in (
@@ -150,8 +155,12 @@ class GearSeries:
             for s, side in enumerate("LR"):
                 for i in range(a.shape[1]):
                     cols[f"{name}{i + 1}_{side}"] = a[s, i]
+        units = {c: ("N" if c.startswith("F") else "1") for c in cols}
         cols.update(self.displacements)
-        return pd.DataFrame(cols, index=pd.Index(self.time_s, name="time_s"))
+        units.update(self.displacement_units)
+        df = pd.DataFrame(cols, index=pd.Index(self.time_s, name="time_s"))
+        df.attrs["units"] = {"time_s": "s", **units}
+        return df
 
     def to_xarray(self) -> xr.Dataset:
         """Dataset with dims ``side`` (left, right), ``planet`` (1..N), ``time``."""

@@ -78,6 +78,7 @@ def test_run_result_layouts_and_tables(run, tiny):
     pd = pytest.importorskip("pandas")
     df = g.to_dataframe()
     assert isinstance(df, pd.DataFrame) and "Fsp1_L" in df and "sl_rp3_R" in df and len(df) == nt
+    assert df.attrs["units"]["Fsp1_L"] == "N"
     assert run.aero.to_dataframe().index.name == "time_s"
     pytest.importorskip("xarray")
     ds = g.to_xarray()
