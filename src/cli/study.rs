@@ -133,6 +133,15 @@ pub fn run(mut a: RunArgs) -> CliResult {
             })
             .map_err(failed)?;
         files.push(p);
+        // List the .bts in summary.json's files too.
+        let sp = out.join("summary.json");
+        let text = std::fs::read_to_string(&sp)?;
+        let mut v: serde_json::Value = serde_json::from_str(&text).map_err(CliError::failed)?;
+        if let Some(list) = v.get_mut("files").and_then(|f| f.as_array_mut()) {
+            list.push(serde_json::json!("wind.bts"));
+        }
+        let text = serde_json::to_string_pretty(&v).map_err(CliError::failed)?;
+        std::fs::write(&sp, text)?;
     }
     let ls = &result.load_sharing;
     let summary = windtrain_study::RunSummary::of(&result).map_err(failed)?;
