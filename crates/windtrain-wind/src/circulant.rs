@@ -11,6 +11,7 @@
 use std::sync::Arc;
 
 use num_complex::Complex64;
+use realfft::{RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
 
 /// Eigenvalues below this (the mean eigenvalue is the zero-lag coherence, 1) are treated as a
@@ -26,6 +27,7 @@ pub struct Embedding {
     pub mz: usize,
     fy: Arc<dyn Fft<f64>>,
     fz: Arc<dyn Fft<f64>>,
+    rz: Arc<dyn RealToComplex<f64>>,
 }
 
 impl std::fmt::Debug for Embedding {
@@ -43,6 +45,7 @@ impl Embedding {
             mz,
             fy: p.plan_fft_forward(my),
             fz: p.plan_fft_forward(mz),
+            rz: RealFftPlanner::new().plan_fft_forward(mz),
         }
     }
 
@@ -78,18 +81,51 @@ impl Embedding {
 
     /// Eigenvalues of the embedded circulant for lag function `gamma(dy_index, dz_index)` (lags in
     /// grid steps, already folded to the shorter way round the torus).
+    ///
+    /// The base is real and even along both axes, so its DFT is real and even: `gamma` is
+    /// evaluated once per distinct folded lag, the z transform is a real FFT (mz/2 + 1 outputs),
+    /// the y transform runs on those columns only, and the rest follows by symmetry.
     pub fn eigenvalues(&self, gamma: impl Fn(usize, usize) -> f64) -> Vec<f64> {
         let (my, mz) = (self.my, self.mz);
-        let mut base = vec![Complex64::new(0.0, 0.0); my * mz];
-        for a in 0..my {
-            let la = a.min(my - a);
-            for b in 0..mz {
-                let lb = b.min(mz - b);
-                base[a * mz + b] = Complex64::new(gamma(la, lb), 0.0);
+        let (hy, hz) = (my / 2 + 1, mz / 2 + 1);
+        let mut lag = vec![0.0; hy * hz];
+        for a in 0..hy {
+            for b in 0..hz {
+                lag[a * hz + b] = gamma(a, b);
             }
         }
-        self.fft2(&mut base);
-        base.iter().map(|c| c.re).collect()
+        // Real FFT of each distinct row (rows a and my - a are equal).
+        let mut rows = vec![Complex64::new(0.0, 0.0); hy * hz];
+        let mut input = vec![0.0; mz];
+        let mut scratch = self.rz.make_scratch_vec();
+        for a in 0..hy {
+            for (b, v) in input.iter_mut().enumerate() {
+                *v = lag[a * hz + b.min(mz - b)];
+            }
+            // Length mismatch cannot happen: buffers are sized from the plan.
+            let _ = self.rz.process_with_scratch(
+                &mut input,
+                &mut rows[a * hz..(a + 1) * hz],
+                &mut scratch,
+            );
+        }
+        // Complex FFT along y for each of the hz columns.
+        let mut lam = vec![0.0; my * mz];
+        let mut col = vec![Complex64::new(0.0, 0.0); my];
+        let mut scratch = vec![Complex64::new(0.0, 0.0); self.fy.get_inplace_scratch_len()];
+        for q in 0..hz {
+            for (a, c) in col.iter_mut().enumerate() {
+                *c = rows[a.min(my - a) * hz + q];
+            }
+            self.fy.process_with_scratch(&mut col, &mut scratch);
+            for p in 0..my {
+                lam[p * mz + q] = col[p].re;
+                if q > 0 && q < mz - q {
+                    lam[p * mz + mz - q] = col[p].re;
+                }
+            }
+        }
+        lam
     }
 }
 
