@@ -1,5 +1,7 @@
-//! Quick wall-clock timing of the aero kernels (the criterion bench is benches/aero.rs; this
-//! example only builds this crate): `cargo run --release -p windtrain-aero --example timing`.
+//! Quick timing of the aero kernels (the criterion bench is benches/aero.rs; this example only
+//! builds this crate): `cargo run --release -p windtrain-aero --example timing`. Reports wall
+//! time and process CPU time (from /proc/self/stat, 10 ms ticks; the loops run long enough), since
+//! on the shared machine the wall time includes waiting for a core.
 use std::time::Instant;
 
 use windtrain_aero::{
@@ -22,31 +24,53 @@ impl Inflow for Shear {
     }
 }
 
+/// User + system CPU time of this process, s (Linux /proc; NaN elsewhere).
+fn cpu_s() -> f64 {
+    let Ok(s) = std::fs::read_to_string("/proc/self/stat") else {
+        return f64::NAN;
+    };
+    let Some(rest) = s.rsplit(')').next() else {
+        return f64::NAN;
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |i: usize| {
+        f.get(i)
+            .and_then(|x| x.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    (tick(11) + tick(12)) / 100.0
+}
+
+fn time<F: FnMut() -> f64>(label: &str, n: usize, unit: f64, unit_name: &str, mut f: F) -> f64 {
+    let (w0, c0) = (Instant::now(), cpu_s());
+    let mut acc = 0.0;
+    for _ in 0..n {
+        acc += f();
+    }
+    let (w, c) = (w0.elapsed().as_secs_f64(), cpu_s() - c0);
+    println!(
+        "{label}: wall {:.2} {unit_name}, cpu {:.2} {unit_name}",
+        w / n as f64 * unit,
+        c / n as f64 * unit
+    );
+    acc
+}
+
 fn main() -> Result<(), windtrain_aero::AeroError> {
     let mut t = Turbine::nrel5mw()?;
     t.cone_rad = 0.0;
     t.tilt_rad = 0.0;
     t.switches.hub_loss = false;
     let op = OperatingPoint::from_tsr(&t, 8.0, 7.5, 0.0);
-    let n = 2000;
-    let t0 = Instant::now();
-    let mut acc = 0.0;
-    for _ in 0..n {
-        acc += steady_point(&t, &op)?.cp;
-    }
-    println!(
-        "steady point: {:.2} us ({acc:.1})",
-        t0.elapsed().as_secs_f64() / n as f64 * 1e6
-    );
+    let mut acc = time("steady point nrel5mw", 50_000, 1e6, "us", || {
+        steady_point(&t, &op).map(|s| s.cp).unwrap_or(f64::NAN)
+    });
     let tsr = linspace(2.0, 12.0, 100);
-    let t0 = Instant::now();
-    for _ in 0..20 {
-        acc += performance_table(&t, 8.0, &tsr, &[0.0])?.cp[50][0];
-    }
-    println!(
-        "100-point table: {:.3} ms",
-        t0.elapsed().as_secs_f64() / 20.0 * 1e3
-    );
+    acc += time("100-point table", 500, 1e3, "ms", || {
+        performance_table(&t, 8.0, &tsr, &[0.0])
+            .map(|s| s.cp[50][0])
+            .unwrap_or(f64::NAN)
+    });
     let paper = Turbine::paper()?;
     let inflow = Shear {
         v: 11.0,
@@ -59,18 +83,13 @@ fn main() -> Result<(), windtrain_aero::AeroError> {
             dynamic_inflow: dyn_inflow,
             ..Default::default()
         };
-        let t0 = Instant::now();
-        for _ in 0..10 {
-            acc += simulate(&paper, &inflow, &run, &Progress::new())?.hub_torque_n_m[500];
-        }
-        println!(
-            "10 s at dt 0.01, paper 3x19, oye {dyn_inflow}: {:.2} ms",
-            t0.elapsed().as_secs_f64() / 10.0 * 1e3
-        );
+        let label = format!("10 s at dt 0.01 s, paper 3x19, shear 0.2, oye {dyn_inflow}");
+        acc += time(&label, 60, 1e3, "ms", || {
+            simulate(&paper, &inflow, &run, &Progress::new())
+                .map(|s| s.hub_torque_n_m[500])
+                .unwrap_or(f64::NAN)
+        });
     }
     println!("checksum {acc:.3}");
     Ok(())
 }
-
-#[allow(dead_code)]
-fn count() {}
