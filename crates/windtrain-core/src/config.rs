@@ -109,32 +109,32 @@ pub fn apply_override(tree: &mut Value, expr: &str) -> Result<(), ConfigError> {
             message: "empty field path".into(),
         });
     }
+    // A key that is not in the tree yet is inserted: options that are unset are absent keys (TOML
+    // has no null), and a misspelt key is still caught, with its path and the expected keys, by
+    // the `deny_unknown_fields` deserialisation that follows.
     let mut node = tree;
     let parts: Vec<&str> = path.split('.').collect();
     for (i, key) in parts.iter().enumerate() {
-        let here = parts[..=i].join(".");
-        let obj = match node {
-            Value::Object(m) => m,
-            _ => {
-                return Err(ConfigError::UnknownField {
-                    field: here,
-                    hint: format!(" ({} is not a table)", parts[..i].join(".")),
-                });
-            }
-        };
-        if !obj.contains_key(*key) {
-            let mut keys: Vec<&String> = obj.keys().collect();
-            keys.sort();
-            let keys: Vec<String> = keys.iter().map(|k| format!("`{k}`")).collect();
-            return Err(ConfigError::UnknownField {
-                field: here,
-                hint: format!(", expected one of {}", keys.join(", ")),
+        if key.is_empty() {
+            return Err(ConfigError::Parse {
+                source_name: format!("--set {expr}"),
+                message: format!("empty key in field path `{path}`"),
             });
         }
-        node = obj.get_mut(*key).ok_or_else(|| ConfigError::UnknownField {
-            field: path.to_string(),
-            hint: String::new(),
-        })?;
+        let Value::Object(obj) = node else {
+            return Err(ConfigError::UnknownField {
+                field: parts[..=i].join("."),
+                hint: format!(" (`{}` is a value, not a table)", parts[..i].join(".")),
+            });
+        };
+        let last = i + 1 == parts.len();
+        node = obj.entry(key.to_string()).or_insert_with(|| {
+            if last {
+                Value::Null
+            } else {
+                Value::Object(serde_json::Map::new())
+            }
+        });
     }
     *node = parse_override_value(value);
     Ok(())
@@ -274,6 +274,8 @@ mod tests {
     struct Outer {
         wind: Inner,
         name: String,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        step_s: Option<f64>,
     }
     impl Validate for Outer {
         fn validate(&self) -> Result<(), ConfigError> {
@@ -302,6 +304,17 @@ mod tests {
         assert!(s.contains("speed_m_s"), "{s}");
         let e = load::<Outer>(None, &["wind.cont=3".into()]).unwrap_err();
         assert!(e.to_string().contains("wind.cont"), "{e}");
+    }
+
+    #[test]
+    fn unset_option_can_be_set_and_typo_beside_it_is_still_caught() {
+        let c: Outer = load(None, &["step_s=1e-4".into()]).unwrap();
+        assert_eq!(c.step_s, Some(1e-4));
+        let e = load::<Outer>(None, &["stepp_s=1e-4".into()]).unwrap_err();
+        let s = e.to_string();
+        assert!(s.contains("stepp_s") && s.contains("step_s"), "{s}");
+        let e = load::<Outer>(None, &["name.x=1".into()]).unwrap_err();
+        assert!(e.to_string().contains("name.x"), "{e}");
     }
 
     #[test]
