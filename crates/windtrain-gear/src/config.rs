@@ -551,7 +551,12 @@ mod tests {
             transient_s: 1.0,
             ..Default::default()
         };
-        assert!(s.validate().unwrap_err().to_string().contains("transient_s"));
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("transient_s")
+        );
         let s = GearSimConfig {
             step_s: Some(-1e-5),
             ..Default::default()
@@ -561,7 +566,12 @@ mod tests {
             output_rate_hz: f64::NAN,
             ..Default::default()
         };
-        assert!(s.validate().unwrap_err().to_string().contains("output_rate_hz"));
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("output_rate_hz")
+        );
     }
 
     #[test]

@@ -241,6 +241,44 @@ struct Rhs<'a> {
     t_gen: Option<f64>,
     /// The springs (at most 4 entries each), padded to exactly 4 with zero coefficients.
     short: Vec<Short>,
+    /// The half meshes as two contiguous 4-DOF blocks each.
+    blocks: Vec<Block>,
+}
+
+/// A half mesh as two contiguous blocks of 4 DOFs (x, y, z, theta of a central half; xi, eta, z,
+/// theta of the planet half).
+struct Block {
+    a: usize,
+    b: usize,
+    ca: [f64; 4],
+    cb: [f64; 4],
+    k: f64,
+    c: f64,
+}
+
+fn blocks(m: &GearModel) -> Vec<Block> {
+    m.meshes
+        .iter()
+        .map(|mesh| {
+            let s = &mesh.spring;
+            debug_assert!(
+                s.len == 8
+                    && (0..4).all(|j| s.idx[j] == s.idx[0] + j && s.idx[4 + j] == s.idx[4] + j)
+            );
+            let mut ca = [0.0; 4];
+            let mut cb = [0.0; 4];
+            ca.copy_from_slice(&s.coef[..4]);
+            cb.copy_from_slice(&s.coef[4..]);
+            Block {
+                a: s.idx[0],
+                b: s.idx[4],
+                ca,
+                cb,
+                k: s.k,
+                c: s.c,
+            }
+        })
+        .collect()
 }
 
 /// A spring of at most 4 entries, padded (fixed-length loops).
@@ -299,22 +337,29 @@ impl Rhs<'_> {
         }
         harmonic_table(m.mesh_frequency_rad_s, t, &mut self.cs);
         let cycles = m.mesh_frequency_rad_s * t / (2.0 * std::f64::consts::PI);
-        for (jm, mesh) in m.meshes.iter().enumerate() {
-            let s = &mesh.spring;
+        for (jm, b) in self.blocks.iter().enumerate() {
             let (e, de) = m.te(jm, &self.cs);
+            // Two contiguous 4-DOF blocks: the sun or ring half, and the planet half.
+            let (qa, qb) = (&q[b.a..b.a + 4], &q[b.b..b.b + 4]);
+            let (va, vb) = (&v[b.a..b.a + 4], &v[b.b..b.b + 4]);
             let mut d = -e;
             let mut dd = -de;
-            for j in 0..8 {
-                d += s.coef[j] * q[s.idx[j]];
-                dd += s.coef[j] * v[s.idx[j]];
+            for j in 0..4 {
+                d += b.ca[j] * qa[j] + b.cb[j] * qb[j];
+                dd += b.ca[j] * va[j] + b.cb[j] * vb[j];
             }
             let f = if self.linear {
-                s.k * d + s.c * dd
+                b.k * d + b.c * dd
             } else {
                 m.mesh_force_law(jm, d, dd, cycles)
             };
-            for j in 0..8 {
-                a[s.idx[j]] -= f * s.coef[j];
+            let aa = &mut a[b.a..b.a + 4];
+            for j in 0..4 {
+                aa[j] -= f * b.ca[j];
+            }
+            let ab = &mut a[b.b..b.b + 4];
+            for j in 0..4 {
+                ab[j] -= f * b.cb[j];
             }
         }
         for i in 0..a.len() {
@@ -432,6 +477,7 @@ fn run(
         cs: vec![(0.0, 0.0); nh],
         linear: model.peak_stiffness_factor() == 1.0 && !model.config.contact_loss,
         short: shorten(model),
+        blocks: blocks(model),
         t_gen: if model.layout.drivetrain {
             Some(
                 model
@@ -641,6 +687,7 @@ mod tests {
             linear: true,
             t_gen: None,
             short: shorten(&m),
+            blocks: blocks(&m),
         };
         let mut a = vec![0.0; n];
         rhs.accel(t, 1e6, &q, &v, &mut a);
