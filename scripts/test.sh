@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every test of windtrain, Rust and Python, from a fresh checkout: formatting, clippy, cargo test
-# (numerics built optimised, see [profile.test]), the Python module built by maturin into a local
+# (numerics built optimised, see [profile.test]; clippy --all-targets also type-checks the benches), the Python module built by maturin into a local
 # virtual environment (.venv) with its test dependencies, pytest, and mypy's stubtest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,9 +16,6 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 
 step "cargo test"
 cargo test --workspace
-
-step "cargo bench --no-run (benches compile)"
-cargo bench --workspace --no-run --quiet
 
 step "Python module: venv, pip install .[test]"
 PY=${PYTHON:-python3}
