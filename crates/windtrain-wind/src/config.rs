@@ -345,6 +345,18 @@ mod tests {
             let e = windtrain_core::load::<WindConfig>(None, &[set.to_string()]).unwrap_err();
             assert!(e.to_string().contains(field), "{set}: {e}");
         }
+        let e = windtrain_core::load::<WindConfig>(
+            None,
+            &[
+                "factorisation=\"kronecker\"".into(),
+                "coherence=\"iec\"".into(),
+            ],
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("factorisation"), "{e}");
+        let e =
+            windtrain_core::load::<WindConfig>(None, &["grid_height_m=170".into()]).unwrap_err();
+        assert!(e.to_string().contains("grid_height_m"), "{e}");
         let c = WindConfig {
             turbulence_level: TurbulenceLevel::Intensity {
                 turbulence_intensity: -0.1,

@@ -229,3 +229,38 @@ fn co_coherence_matches_paper_product_and_iec_models() {
     check_coherence(&dav, &fields, 0, &pairs);
     check_coherence(&dav, &fields, 2, &pairs);
 }
+
+#[test]
+fn variance_matches_target_on_the_circulant_and_dense_fallback_path() {
+    // IEC spectrum + IEC coherence: circulant embedding (with padded / dense lines at the lowest
+    // frequencies). Same estimator and 4-sigma bound as the Kronecker test above.
+    let cfg = WindConfig {
+        spectrum: SpectrumModel::Iec,
+        coherence: CoherenceModel::Iec,
+        turbulence_level: TurbulenceLevel::IecClass { class: IecClass::B },
+        ..base()
+    };
+    let fields = ensemble(&cfg);
+    assert_eq!(fields[0].report().path, "circulant");
+    let sp = Spectra::new(&cfg);
+    let (df, km, m) = (df(&cfg), kmax(&cfg), SEEDS as f64);
+    let coefs: Vec<_> = fields.iter().map(coefficients).collect();
+    for c in 0..3 {
+        let s: Vec<f64> = (1..=km)
+            .map(|k| sp.psd(c, k as f64 * df, 83.0) * df)
+            .collect();
+        let target: f64 = s.iter().sum();
+        let sd = (s.iter().map(|v| v * v).sum::<f64>() / m).sqrt();
+        for p in 0..cfg.grid_ny * cfg.grid_nz {
+            let est: f64 = coefs
+                .iter()
+                .map(|x| x[c][p].iter().map(|v| 2.0 * v.norm_sqr()).sum::<f64>())
+                .sum::<f64>()
+                / m;
+            assert!(
+                (est - target).abs() < 4.0 * sd,
+                "var c{c} p{p}: {est} vs {target} (sd {sd})"
+            );
+        }
+    }
+}
