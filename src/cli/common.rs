@@ -116,22 +116,19 @@ impl Common {
         match self.format {
             OutputFormat::Json => {
                 let s = serde_json::to_string_pretty(summary).map_err(CliError::failed)?;
-                println!("{s}");
+                print_stdout(&format!("{s}\n"))
             }
-            OutputFormat::Text => println!("{text}"),
+            OutputFormat::Text => print_stdout(&format!("{text}\n")),
         }
-        Ok(())
     }
 
     /// Whether progress bars should be drawn.
-    #[allow(dead_code)] // used by the stage commands as they land
     pub fn show_progress(&self) -> bool {
         !self.quiet && self.format == OutputFormat::Text
     }
 
     /// Run `work` with a progress bar (unless suppressed) and Ctrl-C turned into cancellation.
     /// The closure gets the shared [`Progress`]; it runs on a rayon pool of `--threads` size.
-    #[allow(dead_code)] // used by the stage commands as they land
     pub fn run_with_progress<R, F>(&self, label: &str, work: F) -> R
     where
         F: FnOnce(&Progress) -> R + Send,
@@ -173,7 +170,6 @@ impl Common {
     }
 }
 
-#[allow(dead_code)]
 /// Ctrl-C sets the cancel flag of the current long computation; a second Ctrl-C exits.
 fn install_ctrlc(progress: &Arc<Progress>) {
     use std::sync::{Mutex, OnceLock};
@@ -200,13 +196,14 @@ fn install_ctrlc(progress: &Arc<Progress>) {
     }
 }
 
-/// Reject `--seed`/`--threads` on commands where they do not apply.
-#[allow(dead_code)]
-pub fn not_applicable(common: &Common, command: &str) -> CliResult {
-    if common.seed.is_some() {
-        return Err(CliError::input(format!(
-            "--seed does not apply to `{command}`"
-        )));
+/// Write `text` to stdout. A closed pipe (`windtrain gear modes | head`) ends the output quietly
+/// instead of panicking as `println!` would.
+pub fn print_stdout(text: &str) -> CliResult {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::failed(format!("cannot write to stdout: {e}"))),
     }
-    Ok(())
 }

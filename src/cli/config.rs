@@ -44,8 +44,7 @@ pub fn run(a: Args) -> CliResult {
     };
     if a.print_default || a.print {
         let text = windtrain_core::to_string(&scenario, fmt)?;
-        print!("{text}");
-        return Ok(());
+        return super::common::print_stdout(&text);
     }
     // Neither flag: validate and say so.
     let summary = serde_json::json!({ "valid": true });
