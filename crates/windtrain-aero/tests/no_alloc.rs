@@ -15,16 +15,27 @@ struct Counting;
 
 static ALLOCS: AtomicU64 = AtomicU64::new(0);
 
+thread_local! {
+    /// Count only this thread's allocations (the test harness allocates on other threads).
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+fn count() {
+    if COUNTING.with(|c| c.get()) {
+        ALLOCS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -43,8 +54,11 @@ fn allocations(turbine: &Turbine, steps: usize, dynamic: bool, record: bool) -> 
     let inflow = UniformInflow { speed_m_s: 11.0 };
     let p = Progress::new();
     let before = ALLOCS.load(Ordering::Relaxed);
-    let ts = simulate(turbine, &inflow, &run, &p).unwrap();
+    COUNTING.with(|c| c.set(true));
+    let ts = simulate(turbine, &inflow, &run, &p);
+    COUNTING.with(|c| c.set(false));
     let after = ALLOCS.load(Ordering::Relaxed);
+    let ts = ts.unwrap();
     drop(ts);
     after - before
 }

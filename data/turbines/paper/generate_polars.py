@@ -53,21 +53,25 @@ def complete(alpha_deg, cl, cd):
     cl_r = -0.7 * clv * np.where(a_r > 180.0 - np.rad2deg(a_s), (180.0 - a_r) / np.rad2deg(a_s), 1.0)
     cd_r = np.where(a_r > 180.0 - np.rad2deg(a_s),
                     cd_s + (cdv - cd_s) * (180.0 - a_r) / np.rad2deg(a_s), cdv)
-    # negative side: mirror of the positive flat-plate behaviour, lift scaled by 0.7, joined
-    # to the first NeuralFoil point by linear blending between lo-10 deg and lo.
-    a_n = np.arange(-180.0, lo - 4.99, 5.0)
-    clm, cdm = viterna(a_s, cl_s, cd_s, np.deg2rad(np.clip(-a_n, np.rad2deg(a_s), 90.0)))
-    clm_r, cdm_r = viterna(a_s, cl_s, cd_s, np.deg2rad(180.0 - np.clip(180.0 + a_n, np.rad2deg(a_s), 90.0)))
-    cl_n = np.where(a_n < -90.0, 0.7 * clm_r * np.where(a_n < -180.0 + np.rad2deg(a_s), (a_n + 180.0) / np.rad2deg(a_s), 1.0), -0.7 * clm)
-    cd_n = np.where(a_n < -90.0, cdm_r, cdm)
-    cd_n = np.where(a_n < -180.0 + np.rad2deg(a_s),
-                    cd_s + (cd_n - cd_s) * (a_n + 180.0) / np.rad2deg(a_s), cd_n)
+    # (at +-180 deg the drag is the stall-angle drag cd_s on both ends, so the table is periodic)
+    # negative side: the same Viterna model mirrored about a negative "stall" at the first
+    # NeuralFoil angle lo (-10 deg), so it joins the table continuously there; behind -90 deg the
+    # trailing-edge-first flat plate, lift scaled by 0.7 and ramped to zero at -180 deg.
+    a_sn, cl_sn, cd_sn = np.deg2rad(-lo), -cl[0], cd[0]
+    a_n = np.arange(-180.0, lo - 1.99, 2.0)
+    th = np.deg2rad(np.clip(-a_n, -lo, 90.0))
+    cl_f, cd_f = viterna(a_sn, cl_sn, cd_sn, th)
+    th_r = np.deg2rad(np.clip(180.0 + a_n, -lo, 90.0))
+    cl_b, cd_b = viterna(a_sn, cl_sn, cd_sn, th_r)
+    ramp = np.clip((a_n + 180.0) / (-lo), 0.0, 1.0)
+    cl_n = np.where(a_n >= -90.0, -cl_f, 0.7 * cl_b * ramp)
+    cd_n = np.where(a_n >= -90.0, cd_f, cd_s + (cd_b - cd_s) * ramp)
     a = np.concatenate([a_n, a_in, a_p, a_r])
     c_l = np.concatenate([cl_n, cl_in, cl_p, cl_r])
     c_d = np.concatenate([cd_n, cd_in, cd_p, cd_r])
     # make +-180 identical (periodic) and Cd strictly positive
     c_l[0] = c_l[-1] = 0.0
-    c_d[0] = c_d[-1] = max(cd_s, 0.02)
+    c_d[0] = c_d[-1] = cd_s
     return a, c_l, np.maximum(c_d, 1e-4)
 
 
