@@ -179,7 +179,11 @@ where
     T: Serialize + DeserializeOwned + Default + Validate,
 {
     let mut tree = default_tree::<T>()?;
-    let mut source = "defaults".to_string();
+    let mut source = if overrides.is_empty() {
+        "defaults".to_string()
+    } else {
+        "--set".to_string()
+    };
     if let Some(path) = file {
         let text = std::fs::read_to_string(path).map_err(|e| ConfigError::Io {
             path: path.display().to_string(),
