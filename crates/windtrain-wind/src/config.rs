@@ -167,6 +167,12 @@ pub struct WindConfig {
     pub overhang_m: f64,
     /// Refuse to generate when the memory estimate exceeds this, MiB (0: the machine's available memory).
     pub memory_limit_mib: f64,
+    /// Add a hub point (y = 0, z = hub height) to the synthesis, coherent with the grid (as
+    /// TurbSim writes it); forces the dense path.
+    pub hub_point: bool,
+    /// Tower points below the grid at y = 0, spaced by the grid dz going down from the grid bottom
+    /// (TurbSim's tower line); 0 = none; forces the dense path.
+    pub tower_points: usize,
 }
 
 impl Default for WindConfig {
@@ -196,6 +202,8 @@ impl Default for WindConfig {
             tower_base_radius_m: 2.0,
             overhang_m: 3.3,
             memory_limit_mib: 0.0,
+            hub_point: false,
+            tower_points: 0,
         }
     }
 }
@@ -209,6 +217,30 @@ impl WindConfig {
     /// Height of the lowest grid row, m.
     pub fn grid_bottom_m(&self) -> f64 {
         self.hub_height_m - 0.5 * self.grid_height_m
+    }
+
+    /// Vertical grid spacing dz, m.
+    pub fn grid_dz_m(&self) -> f64 {
+        self.grid_height_m / (self.grid_nz.max(2) - 1) as f64
+    }
+
+    /// Number of points synthesised besides the grid (hub point + tower points).
+    pub fn n_extra_points(&self) -> usize {
+        usize::from(self.hub_point) + self.tower_points
+    }
+
+    /// Extra points [y, z], m, in synthesis order: the hub point (if on), then the tower points
+    /// from the top (one dz below the grid bottom) downwards.
+    pub fn extra_points_m(&self) -> Vec<[f64; 2]> {
+        let mut v = Vec::with_capacity(self.n_extra_points());
+        if self.hub_point {
+            v.push([0.0, self.hub_height_m]);
+        }
+        let dz = self.grid_dz_m();
+        for k in 1..=self.tower_points {
+            v.push([0.0, self.grid_bottom_m() - k as f64 * dz]);
+        }
+        v
     }
 }
 
@@ -302,6 +334,33 @@ impl Validate for WindConfig {
             }
         }
         non_negative("memory_limit_mib", self.memory_limit_mib, "MiB")?;
+        in_range_usize("tower_points", self.tower_points, 0, 1024)?;
+        let lowest = self.grid_bottom_m() - self.tower_points as f64 * self.grid_dz_m();
+        if self.tower_points > 0 && lowest <= 0.0 {
+            return Err(ConfigError::inconsistent(
+                &["tower_points", "grid_height_m", "grid_nz"],
+                format!(
+                    "{} tower points spaced by dz = {} m below the grid bottom at {} m reach {} m, \
+                     at or below the ground; use at most {} tower points",
+                    self.tower_points,
+                    self.grid_dz_m(),
+                    self.grid_bottom_m(),
+                    lowest,
+                    ((self.grid_bottom_m() / self.grid_dz_m()).ceil() as usize).saturating_sub(1)
+                ),
+            ));
+        }
+        if self.n_extra_points() > 0
+            && matches!(
+                self.factorisation,
+                FactorisationPath::Kronecker | FactorisationPath::Circulant
+            )
+        {
+            return Err(ConfigError::inconsistent(
+                &["factorisation", "hub_point", "tower_points"],
+                "hub and tower points break the regular grid: use factorisation = \"auto\" or \"dense\"",
+            ));
+        }
         if self.factorisation == FactorisationPath::Kronecker
             && self.coherence != CoherenceModel::PaperProduct
             && self.coherence != CoherenceModel::None
@@ -365,6 +424,26 @@ mod tests {
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("turbulence_intensity"), "{e}");
+        // 80 m grid over 32 rows from 43 m: dz = 80/31 m, so at most 16 tower points stay above
+        // ground (43 - 16 * 2.58 = 1.7 m; 17 reaches -0.9 m).
+        let ok = WindConfig {
+            tower_points: 16,
+            ..WindConfig::default()
+        };
+        ok.validate().unwrap();
+        let c = WindConfig {
+            tower_points: 17,
+            ..WindConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("tower_points"), "{e}");
+        let c = WindConfig {
+            hub_point: true,
+            factorisation: FactorisationPath::Kronecker,
+            ..WindConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("hub_point"), "{e}");
     }
 
     #[test]

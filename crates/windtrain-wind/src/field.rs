@@ -44,6 +44,9 @@ pub struct SynthesisReport {
     pub band_uw_hub_m2_s2: f64,
     /// Target longitudinal turbulence intensity sigma_u / V_H (full band).
     pub turbulence_intensity: f64,
+    /// Points synthesised besides the grid (hub point, tower points) in the same cross-spectral
+    /// matrix as the grid (coherent with it); non-zero forces the `dense` path.
+    pub extra_points: usize,
 }
 
 /// Achieved statistics of the total velocity at the hub over the whole series.
@@ -129,6 +132,8 @@ pub struct WindField {
     grid: Grid,
     data: Vec<f32>,
     report: SynthesisReport,
+    extra_points: Vec<[f64; 2]>,
+    extra: Vec<f32>,
 }
 
 impl WindField {
@@ -145,7 +150,34 @@ impl WindField {
             grid,
             data,
             report,
+            extra_points: Vec::new(),
+            extra: Vec::new(),
         }
+    }
+
+    /// Attach the extra points [y, z] (m) and their fluctuations, shape (3, nt, n_extra).
+    pub(crate) fn with_extra(mut self, points: Vec<[f64; 2]>, data: Vec<f32>) -> Self {
+        self.extra_points = points;
+        self.extra = data;
+        self
+    }
+
+    /// Points synthesised besides the grid, [y, z] in m: the hub point (if `hub_point`), then the
+    /// tower points from the top down (empty by default).
+    pub fn extra_points_m(&self) -> &[[f64; 2]] {
+        &self.extra_points
+    }
+
+    /// Fluctuations u', v', w' at the extra points, m/s, f32, shape (3, nt, n_extra), point
+    /// fastest (empty when there are none or turbulence is off).
+    pub fn extra_fluctuations(&self) -> &[f32] {
+        &self.extra
+    }
+
+    /// Index range of the tower points within [`WindField::extra_points_m`].
+    pub fn tower_range(&self) -> std::ops::Range<usize> {
+        let start = usize::from(self.config.hub_point).min(self.extra_points.len());
+        start..self.extra_points.len()
     }
 
     /// The configuration this field was generated from.

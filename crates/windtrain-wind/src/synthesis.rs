@@ -60,6 +60,10 @@ impl Path {
 
 /// Which path a configuration takes (auto: the fastest exact one).
 pub fn choose_path(cfg: &WindConfig) -> Path {
+    if cfg.n_extra_points() > 0 {
+        // Hub and tower points are off the regular grid: only the dense factor covers them.
+        return Path::Dense;
+    }
     match (cfg.factorisation, cfg.coherence) {
         (FactorisationPath::Dense, _) => Path::Dense,
         (FactorisationPath::Kronecker, _) => Path::Kronecker,
@@ -99,7 +103,7 @@ pub fn memory_estimate_bytes(cfg: &WindConfig, threads: usize) -> f64 {
     if !cfg.turbulence {
         return 0.0;
     }
-    let n = (cfg.grid_ny * cfg.grid_nz) as f64;
+    let n = (cfg.grid_ny * cfg.grid_nz + cfg.n_extra_points()) as f64;
     let nt = cfg.n_steps() as f64;
     let kmax = k_max(cfg.n_steps()) as f64;
     let output = 3.0 * nt * n * 4.0;
@@ -163,6 +167,8 @@ struct Setup {
     seed: u64,
     path: Path,
     embeddings: Vec<Embedding>,
+    /// Points besides the grid [y, z], m (hub, tower), numbered after the grid's ny nz.
+    extra: Vec<[f64; 2]>,
 }
 
 #[derive(Default, Clone, Copy)]
@@ -175,6 +181,21 @@ struct FreqInfo {
 impl Setup {
     fn floor(&self, g: f64) -> f64 {
         if g < self.floor { 0.0 } else { g }
+    }
+
+    /// All synthesised points: the grid (ny nz) then the extra points.
+    fn n_points(&self) -> usize {
+        self.ny * self.nz + self.extra.len()
+    }
+
+    /// Position [y, z] of point `p`, m: grid node (iy = p / nz, iz = p % nz) or extra point.
+    fn pos(&self, p: usize) -> [f64; 2] {
+        let n = self.ny * self.nz;
+        if p < n {
+            [self.y[p / self.nz], self.z[p % self.nz]]
+        } else {
+            self.extra[p - n]
+        }
     }
 
     /// Fill `out` (3 n: u, v, w) with the Fourier coefficients of line `k`.
@@ -192,6 +213,20 @@ impl Setup {
             .iter()
             .map(|&z| self.spectra.uw_coherency(f, z))
             .collect();
+        let amp_x: Vec<[f64; 3]> = self
+            .extra
+            .iter()
+            .map(|&[_, z]| [0, 1, 2].map(|c| (self.spectra.psd(c, f, z) * self.df * 0.5).sqrt()))
+            .collect();
+        let r_all: Vec<f64> = (0..n)
+            .map(|p| r[p % self.nz])
+            .chain(
+                self.extra
+                    .iter()
+                    .map(|&[_, z]| self.spectra.uw_coherency(f, z)),
+            )
+            .collect();
+        let na = self.n_points();
         let mut rng = rng_for(self.seed, k);
         let mut info = FreqInfo::default();
         let [xu, xv, xw] = match self.path {
@@ -216,11 +251,11 @@ impl Setup {
             }
             Path::Dense => {
                 let (xa, xv, xb) = (
-                    phases(&mut rng, n),
-                    phases(&mut rng, n),
-                    phases(&mut rng, n),
+                    phases(&mut rng, na),
+                    phases(&mut rng, na),
+                    phases(&mut rng, na),
                 );
-                self.dense(f, &r, &xa, &xv, &xb, &mut info)?
+                self.dense(f, &r_all, &xa, &xv, &xb, &mut info)?
             }
             Path::Circulant => match self.circulant(f, &r, &mut rng, &mut info) {
                 Some(x) => x,
@@ -231,15 +266,19 @@ impl Setup {
                         phases(&mut rng, n),
                         phases(&mut rng, n),
                     );
-                    self.dense(f, &r, &xa, &xv, &xb, &mut info)?
+                    self.dense(f, &r_all, &xa, &xv, &xb, &mut info)?
                 }
             },
         };
         for (c, x) in [xu, xv, xw].iter().enumerate() {
-            for p in 0..n {
-                let a = amp[p % self.nz][c];
+            for p in 0..na {
+                let a = if p < n {
+                    amp[p % self.nz][c]
+                } else {
+                    amp_x[p - n][c]
+                };
                 let v = x[p] * a;
-                out[c * n + p] = Complex32::new(v.re as f32, v.im as f32);
+                out[c * na + p] = Complex32::new(v.re as f32, v.im as f32);
             }
         }
         Ok(info)
@@ -302,13 +341,13 @@ impl Setup {
     }
 
     fn dense_factor(&self, c: usize, f: f64) -> Result<Vec<f64>, WindError> {
-        let (ny, nz) = (self.ny, self.nz);
-        let n = ny * nz;
+        let n = self.n_points();
         let mut a = vec![0.0; n * n];
         for p in 0..n {
+            let [yp, zp] = self.pos(p);
             for q in 0..=p {
-                let dy = self.y[p / nz] - self.y[q / nz];
-                let dz = self.z[p % nz] - self.z[q % nz];
+                let [yq, zq] = self.pos(q);
+                let (dy, dz) = (yp - yq, zp - zq);
                 let g = self.floor(self.coherence.gamma(c, f, dy, dz));
                 a[p * n + q] = g;
                 a[q * n + p] = g;
@@ -332,7 +371,7 @@ impl Setup {
         xb: &[Complex64],
         info: &mut FreqInfo,
     ) -> Result<[Vec<Complex64>; 3], WindError> {
-        let n = self.ny * self.nz;
+        let n = self.n_points();
         let lu = self.dense_factor(0, f)?;
         let lv = if self.coherence.u_equals_v() {
             lu.clone()
@@ -348,7 +387,8 @@ impl Setup {
         lower_mul(&lu, n, xa, &mut out[0]);
         lower_mul(&lv, n, xv, &mut out[1]);
         let m: Vec<f64> = lu.iter().zip(&lw).map(|(a, b)| a * b).collect();
-        let mut cm: Vec<f64> = (0..n).map(|p| r[p % self.nz]).collect();
+        // `r` holds one uw coherency per point (grid then extra points).
+        let mut cm: Vec<f64> = r.to_vec();
         lower_solve(&m, n, &mut cm);
         let eta = mix(xa, xb, &cm, info);
         lower_mul(&lw, n, &eta, &mut out[2]);
@@ -479,6 +519,7 @@ fn make_setup(cfg: &WindConfig, grid: &Grid) -> Setup {
         } else {
             Vec::new()
         },
+        extra: cfg.extra_points_m(),
     }
 }
 
@@ -488,7 +529,7 @@ pub fn synthesise_line(cfg: &WindConfig, k: usize) -> Result<Vec<Complex32>, Win
     cfg.validate()?;
     let grid = grid_of(cfg);
     let setup = make_setup(cfg, &grid);
-    let mut out = vec![Complex32::new(0.0, 0.0); 3 * grid.ny() * grid.nz()];
+    let mut out = vec![Complex32::new(0.0, 0.0); 3 * setup.n_points()];
     setup.line(k.max(1), &mut out)?;
     Ok(out)
 }
@@ -522,6 +563,10 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
     }
     let (ny, nz, nt) = (grid.ny(), grid.nz(), grid.nt);
     let n = ny * nz;
+    let extra = cfg.extra_points_m();
+    let nx = extra.len();
+    let na = n + nx;
+    report.extra_points = nx;
     let kmax = k_max(nt);
     let df = 1.0 / (nt as f64 * cfg.dt_s);
     let path = choose_path(cfg);
@@ -546,9 +591,9 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
 
     progress.set_total(kmax as u64 + 3);
     let t0 = Instant::now();
-    let mut spec = vec![Complex32::new(0.0, 0.0); 3 * n * kmax];
+    let mut spec = vec![Complex32::new(0.0, 0.0); 3 * na * kmax];
     let infos: Vec<FreqInfo> = spec
-        .par_chunks_mut(3 * n)
+        .par_chunks_mut(3 * na)
         .enumerate()
         .map(|(i, out)| {
             progress.check()?;
@@ -565,14 +610,15 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
     let t1 = Instant::now();
     let mut data = vec![0.0_f32; 3 * nt * n];
     let ifft = RealFftPlanner::<f64>::new().plan_fft_inverse(nt);
-    let mut series = vec![0.0_f32; n * nt];
+    let mut series = vec![0.0_f32; na * nt];
+    let mut extra_data = vec![0.0_f32; 3 * nt * nx];
     for c in 0..3 {
         progress.check()?;
         series.par_chunks_mut(nt).enumerate().try_for_each(
             |(p, out)| -> Result<(), WindError> {
                 let mut input = ifft.make_input_vec();
                 for k in 1..=kmax {
-                    let v = spec[(k - 1) * 3 * n + c * n + p];
+                    let v = spec[(k - 1) * 3 * na + c * na + p];
                     input[k] = Complex64::new(v.re as f64, v.im as f64);
                 }
                 let mut x = ifft.make_output_vec();
@@ -592,8 +638,13 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
                     *o = series[p * nt + t];
                 }
             });
+        for t in 0..nt {
+            for j in 0..nx {
+                extra_data[(c * nt + t) * nx + j] = series[(n + j) * nt + t];
+            }
+        }
         progress.advance(1);
     }
     report.fft_s = t1.elapsed().as_secs_f64();
-    Ok(WindField::from_parts(cfg.clone(), grid, data, report))
+    Ok(WindField::from_parts(cfg.clone(), grid, data, report).with_extra(extra, extra_data))
 }

@@ -238,3 +238,66 @@ fn cancellation_stops_generation() {
     let e = generate(&small(), &p).unwrap_err();
     assert!(matches!(e, WindError::Cancelled(_)));
 }
+
+/// FNV-1a over the little-endian bytes of the f32 fluctuations.
+fn fnv(d: &[f32]) -> u64 {
+    let mut h: u64 = 0xcbf29ce484222325;
+    for v in d {
+        for b in v.to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x100000001b3);
+        }
+    }
+    h
+}
+
+#[test]
+fn fields_without_extra_points_are_bit_identical_to_before_hub_and_tower_points() {
+    // Fingerprints printed by commit d1eb877 (before hub/tower points existed) for these exact
+    // configurations: adding the extra-point machinery must not change one bit when it is off.
+    let base = WindConfig {
+        grid_ny: 5,
+        grid_nz: 4,
+        grid_width_m: 20.0,
+        grid_height_m: 15.0,
+        duration_s: 25.6,
+        dt_s: 0.1,
+        ..WindConfig::default()
+    };
+    let cases = [
+        (base.clone(), "kronecker", 0xe37bc0bd6ec8c443_u64),
+        (
+            WindConfig {
+                factorisation: FactorisationPath::Dense,
+                ..base.clone()
+            },
+            "dense",
+            0xe37bc0bd6ec8c443,
+        ),
+        (
+            WindConfig {
+                spectrum: SpectrumModel::Iec,
+                coherence: CoherenceModel::Iec,
+                turbulence_level: TurbulenceLevel::IecClass { class: IecClass::A },
+                ..base.clone()
+            },
+            "circulant",
+            0x37301b17007be585,
+        ),
+        (
+            WindConfig {
+                coherence: CoherenceModel::None,
+                ..base.clone()
+            },
+            "diagonal",
+            0x24bd8f8cbcd2e481,
+        ),
+    ];
+    for (cfg, path, want) in cases {
+        let f = generate(&cfg, &Progress::new()).unwrap();
+        assert_eq!(f.report().path, path);
+        assert_eq!(f.report().extra_points, 0);
+        assert!(f.extra_fluctuations().is_empty());
+        assert_eq!(fnv(f.fluctuations()), want, "{path}");
+    }
+}

@@ -264,3 +264,103 @@ fn variance_matches_target_on_the_circulant_and_dense_fallback_path() {
         }
     }
 }
+
+/// Fourier coefficients of the extra points' series: [c][j][k], same convention as `coefficients`.
+fn extra_coefficients(f: &WindField) -> Vec<Vec<Vec<Complex64>>> {
+    let nt = f.shape()[1];
+    let nx = f.extra_points_m().len();
+    let fft = RealFftPlanner::<f64>::new().plan_fft_forward(nt);
+    let d = f.extra_fluctuations();
+    (0..3)
+        .map(|c| {
+            (0..nx)
+                .map(|j| {
+                    let mut x: Vec<f64> =
+                        (0..nt).map(|t| d[(c * nt + t) * nx + j] as f64).collect();
+                    let mut out = fft.make_output_vec();
+                    fft.process(&mut x, &mut out).unwrap();
+                    out.iter().map(|v| v / nt as f64).collect()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn hub_and_tower_points_match_target_variance_and_coherence_with_the_grid() {
+    // 5 x 4 grid (dz = 5 m, rows at 75.5 .. 90.5 m): the hub (83 m) falls between rows, as on the
+    // paper's even 32 x 32 grid, and three tower points sit at 70.5, 65.5, 60.5 m under y = 0.
+    let cfg = WindConfig {
+        grid_nz: 4,
+        grid_height_m: 15.0,
+        hub_point: true,
+        tower_points: 3,
+        ..base()
+    };
+    let fields = ensemble(&cfg);
+    assert_eq!(fields[0].report().path, "dense");
+    assert_eq!(fields[0].report().extra_points, 4);
+    let pts = fields[0].extra_points_m().to_vec();
+    assert_eq!(pts[0], [0.0, 83.0]);
+    assert_eq!(fields[0].tower_range(), 1..4);
+    let sp = Spectra::new(&cfg);
+    let (df, km, m) = (df(&cfg), kmax(&cfg), SEEDS as f64);
+    let xc: Vec<_> = fields.iter().map(extra_coefficients).collect();
+    // Variance at each extra point against the band integral of the target spectrum at its own
+    // height (same estimator and 4-sigma bound as the Kronecker test).
+    for (j, &[_, z]) in pts.iter().enumerate() {
+        for c in 0..3 {
+            let s: Vec<f64> = (1..=km).map(|k| sp.psd(c, k as f64 * df, z) * df).collect();
+            let target: f64 = s.iter().sum();
+            let sd = (s.iter().map(|v| v * v).sum::<f64>() / m).sqrt();
+            let est: f64 = xc
+                .iter()
+                .map(|x| x[c][j].iter().map(|v| 2.0 * v.norm_sqr()).sum::<f64>())
+                .sum::<f64>()
+                / m;
+            assert!(
+                (est - target).abs() < 4.0 * sd,
+                "extra point {j} (z {z}) c{c}: {est} vs {target} (sd {sd})"
+            );
+        }
+    }
+    // Co-coherence of the top tower point with the grid node above it (iy = 2, iz = 0: y = 0,
+    // z = 75.5 m, dz = 5 m) and of the hub point with the node 2.5 m below it, against the model
+    // (same estimator and bound as `check_coherence`).
+    let coh = Coherence::new(cfg.coherence, cfg.mean_speed_m_s, cfg.hub_height_m);
+    let gc: Vec<_> = fields.iter().map(coefficients).collect();
+    let nz = cfg.grid_nz;
+    let z = fields[0].z_m().to_vec();
+    for (j, iz) in [(1usize, 0usize), (0, 1)] {
+        let p = 2 * nz + iz;
+        let (zp, zq) = (z[iz], pts[j][1]);
+        for c in 0..3 {
+            for (lo, hi) in [(6usize, 16usize), (16, 36), (36, 60)] {
+                let (mut num, mut dp, mut dq) = (0.0, 0.0, 0.0);
+                let (mut tn, mut tp, mut tq) = (0.0, 0.0, 0.0);
+                for (g, x) in gc.iter().zip(&xc) {
+                    for k in lo..hi {
+                        num += (g[c][p][k] * x[c][j][k].conj()).re;
+                        dp += g[c][p][k].norm_sqr();
+                        dq += x[c][j][k].norm_sqr();
+                    }
+                }
+                for k in lo..hi {
+                    let f = k as f64 * df;
+                    let (a, b) = (sp.psd(c, f, zp), sp.psd(c, f, zq));
+                    tn += (a * b).sqrt() * coh.gamma(c, f, 0.0, zp - zq);
+                    tp += a;
+                    tq += b;
+                }
+                let est = num / (dp * dq).sqrt();
+                let target = tn / (tp * tq).sqrt();
+                let kk = ((hi - lo) as f64) * m;
+                let tol = 4.0 * (1.0 - target * target) / (2.0 * kk).sqrt() + 2.0 / kk;
+                assert!(
+                    (est - target).abs() < tol,
+                    "extra {j} vs node z {zp} c{c} lines {lo}..{hi}: {est} vs {target} (tol {tol})"
+                );
+            }
+        }
+    }
+}
