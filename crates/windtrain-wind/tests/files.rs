@@ -113,3 +113,54 @@ fn mean_flow_only_fields_write_one_step() {
     let z0 = f.z_m()[0];
     assert!((b.data[0] as f64 - 11.0 * (z0 / 83.0).powf(0.2)).abs() < 1e-3);
 }
+
+#[test]
+fn bts_tower_points_of_a_generated_field_round_trip() {
+    // 6 x 7 grid of 80 m from 43 m (dz = 13.3 m): three tower points at 29.7, 16.3, 3.0 m.
+    let cfg = WindConfig {
+        grid_ny: 6,
+        grid_nz: 7,
+        duration_s: 12.8,
+        dt_s: 0.1,
+        tower_points: 3,
+        ..WindConfig::default()
+    };
+    let f = generate(&cfg, &Progress::new()).unwrap();
+    let p = tmp("tower.bts");
+    write_bts(&f, &p, true).unwrap();
+    let b = read_bts(&p).unwrap();
+    assert_eq!(b.n_tower, 3);
+    let nt = f.shape()[1];
+    // Heights under the documented convention equal the generator's tower points (f32 header).
+    for (z, pt) in b.tower_z_m().iter().zip(f.extra_points_m()) {
+        assert!((z - pt[1]).abs() < 1e-3, "{z} {pt:?}");
+    }
+    let (grid_tot, _) = f.node_totals(false);
+    let n = 6 * 7;
+    let fl = f.extra_fluctuations();
+    for c in 0..3 {
+        // Expected totals: fluctuation + power-law mean at the tower height (u only).
+        let want: Vec<f32> = (0..nt * 3)
+            .map(|i| {
+                let (t, k) = (i / 3, i % 3);
+                let m = if c == 0 {
+                    f.mean_flow().shear_speed_m_s(f.extra_points_m()[k][1]) as f32
+                } else {
+                    0.0
+                };
+                fl[(c * nt + t) * 3 + k] + m
+            })
+            .collect();
+        let all = grid_tot[c * nt * n..(c + 1) * nt * n].iter().chain(&want);
+        let (lo, hi) = all.fold((f32::MAX, f32::MIN), |a, v| (a.0.min(*v), a.1.max(*v)));
+        // Half a quantisation step of the shared grid+tower range plus f32 header rounding.
+        let tol = 0.5 * (hi - lo) / 65535.0 + 1e-4 * hi.abs().max(1.0);
+        for (x, y) in want.iter().zip(&b.tower[c * nt * 3..(c + 1) * nt * 3]) {
+            assert!((x - y).abs() <= tol, "c{c}: {x} {y}");
+        }
+    }
+    // Truncating the file by one tower value is a typed format error, not a panic.
+    let bytes = std::fs::read(&p).unwrap();
+    std::fs::write(&p, &bytes[..bytes.len() - 2]).unwrap();
+    assert!(matches!(read_bts(&p), Err(WindError::Format { .. })));
+}

@@ -4,7 +4,12 @@
 //! nt; f32 dz, dy, dt, U_hub, hub height, z of the lowest row; f32 slope/offset for u, v, w;
 //! i32 description length; ASCII description. Data: per time step, grid points with y fastest then
 //! z, then tower points; 3 x i16 (u, v, w) per point. Per component, slope = 65535 / (max - min)
-//! (1 if max = min), offset = -32768 - slope min, stored = round(clamp(slope v + offset)).
+//! (1 if max = min), offset = -32768 - slope min, stored = round(clamp(slope v + offset)); the
+//! extremes are taken over grid and tower points together, so one scaling serves both.
+//!
+//! Tower points: a `[3, n_tower]` block after each step's grid (reference/wind.md section 5.1).
+//! The file stores no tower heights; windtrain writes its tower line at k dz below the grid bottom,
+//! k = 1 .. n_tower, at y = 0 ([`BtsField::tower_z_m`] returns that convention).
 
 use std::path::Path;
 
@@ -45,6 +50,20 @@ impl Inflow for BtsField {
     }
 }
 
+impl BtsField {
+    /// Heights of the tower points, m, under windtrain's convention (k dz below the grid bottom,
+    /// k = 1 .. n_tower); the file itself does not store them.
+    pub fn tower_z_m(&self) -> Vec<f64> {
+        let z0 = self.grid.z_m.first().copied().unwrap_or(0.0);
+        let dz = if self.grid.nz() > 1 {
+            self.grid.z_m[1] - z0
+        } else {
+            0.0
+        };
+        (1..=self.n_tower).map(|k| z0 - k as f64 * dz).collect()
+    }
+}
+
 fn scaling(values: impl Iterator<Item = f32>) -> (f32, f32) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in values {
@@ -64,8 +83,7 @@ fn quantise(v: f32, slope: f32, offset: f32) -> i16 {
     s.round() as i16
 }
 
-/// Encode a total-velocity grid as `.bts` bytes.
-#[allow(clippy::too_many_arguments)]
+/// Encode a total-velocity grid as `.bts` bytes (no tower points).
 pub fn encode_bts(
     grid: &Grid,
     data: &[f32],
@@ -74,16 +92,39 @@ pub fn encode_bts(
     periodic: bool,
     description: &str,
 ) -> Vec<u8> {
+    encode_bts_with_tower(
+        grid,
+        data,
+        &[],
+        hub_speed_m_s,
+        hub_height_m,
+        periodic,
+        description,
+    )
+}
+
+/// Encode a total-velocity grid (shape (3, nt, ny, nz)) and tower points (total velocities, m/s,
+/// shape (3, nt, n_tower), n_tower = `tower.len() / (3 nt)`) as `.bts` bytes.
+pub fn encode_bts_with_tower(
+    grid: &Grid,
+    data: &[f32],
+    tower: &[f32],
+    hub_speed_m_s: f64,
+    hub_height_m: f64,
+    periodic: bool,
+    description: &str,
+) -> Vec<u8> {
     let (ny, nz, nt) = (grid.ny(), grid.nz(), grid.nt);
     let n = ny * nz;
+    let ntwr = if nt > 0 { tower.len() / (3 * nt) } else { 0 };
     let desc: Vec<u8> = description
         .bytes()
         .filter(|b| b.is_ascii() && !b.is_ascii_control())
         .take(200)
         .collect();
-    let mut out = Vec::with_capacity(HEADER + desc.len() + 6 * n * nt);
+    let mut out = Vec::with_capacity(HEADER + desc.len() + 6 * (n + ntwr) * nt);
     out.extend_from_slice(&(if periodic { 8i16 } else { 7i16 }).to_le_bytes());
-    for v in [nz as i32, ny as i32, 0, nt as i32] {
+    for v in [nz as i32, ny as i32, ntwr as i32, nt as i32] {
         out.extend_from_slice(&v.to_le_bytes());
     }
     let dz = if nz > 1 {
@@ -100,7 +141,14 @@ pub fn encode_bts(
         out.extend_from_slice(&(v as f32).to_le_bytes());
     }
     let sc: Vec<(f32, f32)> = (0..3)
-        .map(|c| scaling(data[c * nt * n..(c + 1) * nt * n].iter().copied()))
+        .map(|c| {
+            scaling(
+                data[c * nt * n..(c + 1) * nt * n]
+                    .iter()
+                    .chain(&tower[c * nt * ntwr..(c + 1) * nt * ntwr])
+                    .copied(),
+            )
+        })
         .collect();
     for (s, o) in &sc {
         out.extend_from_slice(&s.to_le_bytes());
@@ -117,27 +165,65 @@ pub fn encode_bts(
                 }
             }
         }
+        for k in 0..ntwr {
+            for (c, (s, o)) in sc.iter().enumerate() {
+                let v = tower[(c * nt + t) * ntwr + k];
+                out.extend_from_slice(&quantise(v, *s, *o).to_le_bytes());
+            }
+        }
     }
     out
 }
 
-/// Write `field` as a TurbSim `.bts` (ID 8 if `periodic`, else 7): totals = turbulence + shear.
+/// Write `field` as a TurbSim `.bts` (ID 8 if `periodic`, else 7): totals = turbulence + shear,
+/// with the field's tower points (if any) after each step's grid.
 pub fn write_bts(field: &WindField, path: &Path, periodic: bool) -> Result<(), WindError> {
     let (data, nt) = field.node_totals(false);
     let grid = Grid {
         nt,
         ..field.grid().clone()
     };
+    let tower = tower_totals(field, nt);
     let c = field.config();
-    let bytes = encode_bts(
+    let bytes = encode_bts_with_tower(
         &grid,
         &data,
+        &tower,
         c.mean_speed_m_s,
         c.hub_height_m,
         periodic,
         &super::provenance(field),
     );
     std::fs::write(path, bytes).map_err(|e| WindError::io(path, e))
+}
+
+/// Total velocities at the field's tower points, shape (3, nt, n_tower): fluctuations plus the
+/// sheared mean at the point's height (no shadow, like the grid nodes in `write_bts`).
+fn tower_totals(field: &WindField, nt: usize) -> Vec<f32> {
+    let range = field.tower_range();
+    let pts = field.extra_points_m();
+    let nx = pts.len();
+    let ntwr = range.len();
+    let fl = field.extra_fluctuations();
+    let mut out = vec![0.0_f32; 3 * nt * ntwr];
+    for c in 0..3 {
+        for t in 0..nt {
+            for (k, j) in range.clone().enumerate() {
+                let f = if fl.len() == 3 * nt * nx {
+                    fl[(c * nt + t) * nx + j]
+                } else {
+                    0.0
+                };
+                let m = if c == 0 {
+                    field.mean_flow().shear_speed_m_s(pts[j][1]) as f32
+                } else {
+                    0.0
+                };
+                out[(c * nt + t) * ntwr + k] = f + m;
+            }
+        }
+    }
+    out
 }
 
 /// Read a `.bts` file.
@@ -289,6 +375,54 @@ mod tests {
             // The extremes map to -32768 and +32767 (no wrap-around).
             let i_max = s.iter().position(|v| *v == hi).unwrap();
             assert!((f.data[c * 24 + i_max] - hi).abs() <= step);
+        }
+    }
+
+    #[test]
+    fn tower_points_round_trip_and_truncation_is_an_error() {
+        let (grid, data) = sample();
+        // Two tower points over 4 steps; values straddle the grid's range so they set the scaling.
+        let tower: Vec<f32> = (0..3 * 4 * 2)
+            .map(|i| 5.0 + ((i * 11) % 7) as f32 * 0.9)
+            .collect();
+        let bytes = encode_bts_with_tower(&grid, &data, &tower, 11.0, 11.0, true, "twr");
+        // Size = 70 + LenDesc + 6 (ny nz + n_tower) nt (reference/wind.md section 5.1).
+        assert_eq!(bytes.len(), 70 + 3 + 6 * (6 + 2) * 4);
+        let f = read_bts_bytes(&bytes, "mem").unwrap();
+        assert_eq!(f.n_tower, 2);
+        assert_eq!(f.tower_z_m(), vec![8.0, 6.0]);
+        for c in 0..3 {
+            let all: Vec<f32> = data[c * 24..(c + 1) * 24]
+                .iter()
+                .chain(&tower[c * 8..(c + 1) * 8])
+                .copied()
+                .collect();
+            let (lo, hi) = all
+                .iter()
+                .fold((f32::MAX, f32::MIN), |a, v| (a.0.min(*v), a.1.max(*v)));
+            // One scaling over grid and tower: error at most half its step (+ f32 rounding).
+            let step = (hi - lo) / 65535.0;
+            for (a, b) in tower[c * 8..(c + 1) * 8]
+                .iter()
+                .zip(&f.tower[c * 8..(c + 1) * 8])
+            {
+                assert!((a - b).abs() <= 0.5 * step + 1e-5, "tower {a} {b}");
+            }
+            for (a, b) in data[c * 24..(c + 1) * 24]
+                .iter()
+                .zip(&f.data[c * 24..(c + 1) * 24])
+            {
+                assert!((a - b).abs() <= 0.5 * step + 1e-5, "grid {a} {b}");
+            }
+        }
+        // Cutting into the last step's tower block is a typed format error.
+        for cut in [bytes.len() - 1, bytes.len() - 6, bytes.len() - 13] {
+            match read_bts_bytes(&bytes[..cut], "t") {
+                Err(WindError::Format { message, .. }) => {
+                    assert!(message.contains("truncated"), "{message}")
+                }
+                other => panic!("cut {cut}: {other:?}"),
+            }
         }
     }
 
