@@ -25,6 +25,14 @@ pub enum WindError {
     /// A numerical step failed (a factorisation that could not be repaired, an FFT length error).
     #[error("wind synthesis failed: {0}")]
     Numerical(String),
+    /// An argument passed by the caller (not a configuration field) is unusable.
+    #[error("invalid argument `{argument}`: {message}")]
+    InvalidArgument {
+        /// The argument's name, e.g. `fluct`.
+        argument: String,
+        /// What is wrong and what was expected.
+        message: String,
+    },
     /// A file could not be read or written.
     #[error("{path}: {message}")]
     Io {
@@ -46,6 +54,14 @@ pub enum WindError {
 }
 
 impl WindError {
+    /// An invalid argument `argument` with a message.
+    pub fn invalid(argument: &str, message: impl Into<String>) -> Self {
+        WindError::InvalidArgument {
+            argument: argument.to_string(),
+            message: message.into(),
+        }
+    }
+
     /// An I/O error on `path`.
     pub fn io(path: &std::path::Path, e: impl std::fmt::Display) -> Self {
         WindError::Io {

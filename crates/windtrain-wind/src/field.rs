@@ -9,14 +9,18 @@
 
 use serde::Serialize;
 
+use windtrain_core::Validate;
+
 use crate::config::WindConfig;
+use crate::error::WindError;
 use crate::inflow::Inflow;
 use crate::mean_flow::MeanFlow;
 
 /// What the synthesis did: path, timings, memory and target statistics (for `--format json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
 pub struct SynthesisReport {
-    /// Factorisation path: `none` (turbulence off), `diagonal`, `kronecker`, `circulant` or `dense`.
+    /// Factorisation path: `none` (turbulence off), `diagonal`, `kronecker`, `circulant`, `dense`,
+    /// or `user` (fluctuations given by the caller, [`WindField::from_fluctuations`]).
     pub path: String,
     /// Frequencies synthesised (DC and Nyquist are zero).
     pub n_frequencies: usize,
@@ -153,6 +157,64 @@ impl WindField {
             extra_points: Vec::new(),
             extra: Vec::new(),
         }
+    }
+
+    /// A field from user-supplied fluctuations u', v', w' (m/s, f32, shape (3, nt, ny, nz), z
+    /// fastest, with nt = `cfg.n_steps()`, ny = `cfg.grid_ny`, nz = `cfg.grid_nz`) on `cfg`'s grid,
+    /// plus `cfg`'s analytic mean flow. Checks `cfg`, the length and that every value is finite;
+    /// errors name the argument. The report's path is `user`.
+    pub fn from_fluctuations(cfg: &WindConfig, fluct: Vec<f32>) -> Result<WindField, WindError> {
+        cfg.validate()?;
+        if !cfg.turbulence {
+            return Err(WindError::invalid(
+                "cfg",
+                "turbulence is false, so the field has no fluctuations; set turbulence = true \
+                 (or use the generator for a mean-flow-only field)",
+            ));
+        }
+        if cfg.n_extra_points() > 0 {
+            return Err(WindError::invalid(
+                "cfg",
+                "hub_point / tower_points are not supported for user fluctuations; set \
+                 hub_point = false and tower_points = 0",
+            ));
+        }
+        let grid = crate::synthesis::grid_of(cfg);
+        let (nt, ny, nz) = (grid.nt, grid.ny(), grid.nz());
+        let want = 3 * nt * ny * nz;
+        if fluct.len() != want {
+            return Err(WindError::invalid(
+                "fluct",
+                format!(
+                    "{} values, but cfg needs shape (3, nt = {nt}, ny = {ny}, nz = {nz}) = {want} \
+                     (nt = duration_s / dt_s)",
+                    fluct.len()
+                ),
+            ));
+        }
+        if let Some(i) = fluct.iter().position(|v| !v.is_finite()) {
+            let (c, rest) = (i / (nt * ny * nz), i % (nt * ny * nz));
+            let (t, rest) = (rest / (ny * nz), rest % (ny * nz));
+            return Err(WindError::invalid(
+                "fluct",
+                format!(
+                    "value {} at [{c}, {t}, {}, {}] is not finite",
+                    fluct[i],
+                    rest / nz,
+                    rest % nz
+                ),
+            ));
+        }
+        let spectra = crate::spectrum::Spectra::new(cfg);
+        let sig = spectra.sigmas_m_s();
+        let report = SynthesisReport {
+            path: "user".into(),
+            friction_velocity_m_s: spectra.friction_velocity_m_s,
+            target_sigma_m_s: sig,
+            turbulence_intensity: sig[0] / cfg.mean_speed_m_s,
+            ..SynthesisReport::default()
+        };
+        Ok(WindField::from_parts(cfg.clone(), grid, fluct, report))
     }
 
     /// Attach the extra points [y, z] (m) and their fluctuations, shape (3, nt, n_extra).

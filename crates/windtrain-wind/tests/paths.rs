@@ -301,3 +301,43 @@ fn fields_without_extra_points_are_bit_identical_to_before_hub_and_tower_points(
         assert_eq!(fnv(f.fluctuations()), want, "{path}");
     }
 }
+
+#[test]
+fn field_from_user_fluctuations_answers_like_the_generated_one() {
+    let cfg = small();
+    let g = generate(&cfg, &Progress::new()).unwrap();
+    let u = WindField::from_fluctuations(&cfg, g.fluctuations().to_vec()).unwrap();
+    assert_eq!(u.report().path, "user");
+    assert_eq!(u.shape(), g.shape());
+    // Same data and same mean flow: identical answers everywhere (interpolation is the same code).
+    for (y, z, t) in [(0.0, 83.0, 0.0), (-7.3, 75.1, 3.33), (14.0, 94.9, 50.0)] {
+        assert_eq!(u.velocity(y, z, t), g.velocity(y, z, t));
+    }
+    // Wrong length, non-finite values and a mean-only config are errors naming the argument.
+    let n = g.fluctuations().len();
+    for (bad, arg) in [
+        (g.fluctuations()[..n - 1].to_vec(), "fluct"),
+        (
+            {
+                let mut v = g.fluctuations().to_vec();
+                v[17] = f32::NAN;
+                v
+            },
+            "fluct",
+        ),
+    ] {
+        match WindField::from_fluctuations(&cfg, bad) {
+            Err(WindError::InvalidArgument { argument, .. }) => assert_eq!(argument, arg),
+            other => panic!("{other:?}"),
+        }
+    }
+    let off = WindConfig {
+        turbulence: false,
+        ..cfg.clone()
+    };
+    let e = WindField::from_fluctuations(&off, Vec::new()).unwrap_err();
+    assert!(e.to_string().contains("`cfg`"), "{e}");
+    let bad_cfg = WindConfig { dt_s: -1.0, ..cfg };
+    let e = WindField::from_fluctuations(&bad_cfg, Vec::new()).unwrap_err();
+    assert!(e.to_string().contains("dt_s"), "{e}");
+}
