@@ -30,6 +30,9 @@ impl IntoPyErr for WindError {
             WindError::Io { .. } => pyo3::exceptions::PyOSError::new_err(self.to_string()),
             WindError::TooLarge { .. } => config_error(Some("memory_limit_mib"), self.to_string()),
             WindError::Format { .. } => config_error(None, self.to_string()),
+            WindError::InvalidArgument { .. } => {
+                pyo3::exceptions::PyValueError::new_err(self.to_string())
+            }
             other => SimulationError::new_err(other.to_string()),
         }
     }
@@ -195,16 +198,59 @@ impl PyWindField {
         )
     }
 
+    /// A field from your own fluctuations u', v', w' in m/s, array of shape (3, nt, ny, nz) with
+    /// nt = duration_s / dt_s, ny = grid_ny, nz = grid_nz of `config` (a `WindConfig`, a dict of
+    /// overrides, or None), plus `config`'s mean flow (shear, tower shadow). The array is copied
+    /// as float32; a wrong shape or a non-finite value raises ValueError naming `fluctuations`.
+    #[staticmethod]
+    fn from_arrays(
+        config: Option<&Bound<'_, PyAny>>,
+        fluctuations: PyArrayLikeDyn<'_, f32, AllowTypeChange>,
+    ) -> PyResult<Self> {
+        let cfg = PyWindConfig::extract_arg(config, "config")?;
+        let a = fluctuations.as_array();
+        let want = [3, cfg.n_steps(), cfg.grid_ny, cfg.grid_nz];
+        if a.shape() != want {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "invalid argument `fluctuations`: shape {:?}, but config needs (3, nt, ny, nz) = \
+                 {want:?} (nt = duration_s / dt_s)",
+                a.shape()
+            )));
+        }
+        // Logical (C) order whatever the memory layout.
+        let data: Vec<f32> = a.iter().copied().collect();
+        let f = WindField::from_fluctuations(&cfg, data).map_err(|e| match e {
+            WindError::InvalidArgument { message, .. } => WindError::InvalidArgument {
+                argument: "fluctuations".into(),
+                message,
+            },
+            other => other,
+        });
+        Ok(PyWindField { inner: f.py_err()? })
+    }
+
     /// Pickles as its configuration: unpickling regenerates the field, which is bit-identical
-    /// for the same configuration and seed (on any thread count).
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
+    /// for the same configuration and seed (on any thread count). A field built with
+    /// `from_arrays` pickles as its configuration and arrays.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let py = slf.py();
-        let st = crate::config::state(slf.get().inner.config())?;
+        let f = &slf.get().inner;
+        if f.report().path == "user" {
+            let a = Self::fluctuations(slf)?.call_method0("copy")?;
+            let cfg = PyWindConfig {
+                inner: f.config().clone(),
+            };
+            return Ok((
+                slf.get_type().getattr("from_arrays")?,
+                (cfg, a).into_pyobject(py)?.into_any(),
+            ));
+        }
+        let st = crate::config::state(f.config())?;
         Ok((
             slf.get_type().getattr("_from_state")?,
-            (pyo3::types::PyBytes::new(py, &st),),
+            (pyo3::types::PyBytes::new(py, &st),)
+                .into_pyobject(py)?
+                .into_any(),
         ))
     }
 
@@ -339,9 +385,10 @@ impl PyBtsField {
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
         let f = &slf.get().inner;
-        let bytes = windtrain::wind::io::bts::encode_bts(
+        let bytes = windtrain::wind::io::bts::encode_bts_with_tower(
             &f.grid,
             &f.data,
+            &f.tower,
             f.hub_speed_m_s,
             f.hub_height_m,
             f.file_id == 8,

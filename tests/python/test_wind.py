@@ -103,3 +103,28 @@ def test_bad_wind_config_names_the_field():
     assert e.value.field == "mean_speed_m_s"
     with pytest.raises(windtrain.ConfigError, match="config"):
         generate_wind(42)  # type: ignore[arg-type]
+
+
+def test_from_arrays_round_trip_gives_the_same_velocity(field):
+    # A field rebuilt from its own config and fluctuations must answer every query exactly like the
+    # original: same float32 data, same grid and the same analytic mean flow (eqs. 30-31, 34-36).
+    g = windtrain.WindField.from_arrays(field.config, np.array(field.fluctuations, dtype=np.float64))
+    assert g.report["path"] == "user"
+    assert g.shape == field.shape
+    y = np.array([0.0, -13.7, 21.2, 39.0])
+    z = np.array([83.0, 70.4, 99.9, 60.0])
+    t = np.array([0.0, 1.35, 4.05, 5.9])
+    np.testing.assert_array_equal(g.velocity(y, z, t), field.velocity(y, z, t))
+    # Pickle keeps the user's arrays (it cannot regenerate them from the config).
+    h = pickle.loads(pickle.dumps(g))
+    np.testing.assert_array_equal(h.fluctuations, g.fluctuations)
+
+
+def test_from_arrays_names_the_bad_argument(field):
+    good = np.asarray(field.fluctuations)
+    with pytest.raises(ValueError, match="fluctuations"):
+        windtrain.WindField.from_arrays(field.config, good[:, :-1])
+    bad = good.copy()
+    bad[2, 3, 1, 4] = np.nan
+    with pytest.raises(ValueError, match="fluctuations"):
+        windtrain.WindField.from_arrays(field.config, bad)
