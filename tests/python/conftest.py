@@ -3,6 +3,7 @@
 import json
 import os
 import shutil
+import signal
 import subprocess
 from pathlib import Path
 
@@ -77,3 +78,19 @@ def tiny():
             }
         },
     )
+
+
+@pytest.fixture
+def sigint_raises():
+    """Ctrl-C (SIGINT) raises KeyboardInterrupt for the duration of the test.
+
+    A process started as a background job of a non-interactive shell (as CI may start the suite)
+    inherits SIGINT ignored, and Python then installs no handler, so `_thread.interrupt_main` would
+    do nothing. Install Python's default handler explicitly and restore the old one afterwards.
+    """
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+

@@ -38,7 +38,7 @@ def test_gil_is_released_during_a_long_call():
     assert during >= 10
 
 
-def test_keyboard_interrupt_stops_a_long_call():
+def test_keyboard_interrupt_stops_a_long_call(sigint_raises):
     timer = threading.Timer(0.2, _thread.interrupt_main)
     timer.start()
     start = time.monotonic()

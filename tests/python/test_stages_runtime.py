@@ -45,7 +45,7 @@ def test_a_python_thread_runs_during_a_sweep(tiny, one_case_s):
     assert during >= 10
 
 
-def test_keyboard_interrupt_stops_a_sweep(tiny, one_case_s):
+def test_keyboard_interrupt_stops_a_sweep(tiny, one_case_s, sigint_raises):
     n = max(20, int(8.0 / one_case_s))  # about 8 s of work on one thread
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
