@@ -1,4 +1,4 @@
-//! Criterion benches of the aero stage (figures and peer ratios in docs/performance-aero.md).
+//! Criterion benches of the aero stage (figures and peer ratios in docs/performance.md).
 //!
 //! - `steady_point_nrel5mw_tsr7.5`: one operating point, NREL 5 MW, CCBlade's settings (peer:
 //!   CCBlade 2.15 ms per point);

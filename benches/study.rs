@@ -1,6 +1,6 @@
 //! Criterion benches of the study stage: one short scenario end to end (wind -> aero -> gear), and
 //! a stiffness-grid sweep on 1 and 2 threads (its parallel scaling). Figures in
-//! docs/performance-study.md.
+//! docs/performance.md.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use windtrain::core::{Progress, with_threads};

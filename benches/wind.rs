@@ -1,4 +1,4 @@
-//! Criterion benches of the wind stage (figures in docs/performance-wind.md).
+//! Criterion benches of the wind stage (figures in docs/performance.md).
 //!
 //! - full fields, 32x32, 600 s at 0.1 s (the case; 3000 frequencies): Kronecker path
 //!   (paper spectrum + paper-product coherence) on 1 thread and on all threads; circulant path

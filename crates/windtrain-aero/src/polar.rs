@@ -1,6 +1,6 @@
 //! Airfoil polars: lift and drag coefficients tabulated against the angle of attack, looked up by
 //! linear interpolation (the paper's eq. 37-38 need Cl(alpha) and Cd(alpha); the paper gives no
-//! tables, see `docs/model-aero.md`).
+//! tables, see `docs/model.md`).
 //!
 //! A polar must cover -180..180 deg (so every inflow angle, including reversed flow, has a value),
 //! with strictly increasing angles, finite values and non-negative drag. Angles outside the table

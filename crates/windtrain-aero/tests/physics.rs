@@ -118,7 +118,7 @@ fn tip_loss_factor_is_zero_at_the_tip_and_loads_fall_towards_it() {
     // Prandtl's F(R) is exactly 0 and F ~ sqrt(R - r) near the tip; the element load falls as
     // the element approaches the tip. (With Buhl's relation applied to the F-scaled k, as in
     // CCBlade/AeroDyn, the element load tends to a small finite limit as F -> 0; the rotor
-    // integral adds exactly zero load at r = R, see rotor.rs and docs/model-aero.md.)
+    // integral adds exactly zero load at r = R, see rotor.rs and docs/model.md.)
     let t = Turbine::paper().unwrap();
     let c = t.constants();
     assert_eq!(

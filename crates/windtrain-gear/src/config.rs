@@ -1,7 +1,7 @@
 //! Gearbox and simulation configuration (paper Table 2, plus the parameters the paper leaves out).
 //!
 //! Defaults are the paper's Table 2 values; where the paper is silent the default is the one
-//! recorded in `docs/model-gear.md` (and `NOTES.md`). Stiffness of a support or coupling applies to
+//! recorded in `docs/model.md` (and `NOTES.md`). Stiffness of a support or coupling applies to
 //! each helical half separately; mass and inertia are per member (each half carries half).
 //! Support and coupling damping follow the paper's "0.2 % of the stiffness", read as
 //! C = `support_damping_s` * K with `support_damping_s` = 0.002 s. Mesh damping comes from the

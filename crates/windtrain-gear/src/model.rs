@@ -6,7 +6,7 @@
 //! nominal rigid-body rotation), in the carrier-fixed frame. Every elastic element is a spring
 //! along a sparse vector v: deflection d = v.q - offset, energy k d^2 / 2, so K = sum k v v^T and
 //! C = sum c v v^T (eqs. 10-17) are symmetric by construction. Mesh vectors are derived in
-//! `docs/model-gear.md`; the left half has helix hand +1 on the sun mesh, the right half -1, and
+//! `docs/model.md`; the left half has helix hand +1 on the sun mesh, the right half -1, and
 //! the ring mesh of the same half has the opposite sign (the planet's two axial mesh forces cancel).
 //! Gyroscopic and centripetal terms are neglected (listed in the docs).
 

@@ -3,7 +3,7 @@
 //!
 //! All models use the hub-height mean speed U_hub as the advection speed (TurbSim does the same);
 //! eq. 27's U(z) would make the coherence depend on the pair's heights and break the separable and
-//! separation-only structures the fast paths need (documented in docs/model-wind.md).
+//! separation-only structures the fast paths need (documented in docs/model.md).
 //! - paper-product: exp(-C_iy f |dy| / U) exp(-C_iz f |dz| / U)
 //! - paper-davenport: exp(-f sqrt((C_iy dy)^2 + (C_iz dz)^2) / U)
 //! - iec: exp(-12 sqrt((f r / U)^2 + (0.12 r / L_c)^2)), L_c = 8.1, 2.7, 0.66 Lambda_1 for u, v, w

@@ -2,7 +2,7 @@
 //!
 //! Three independent switches at the top (`turbulence`, `wind_shear`, `tower_shadow`) let the
 //! study remove one factor at a time (eq. 41). Everything the paper leaves open has a documented
-//! default here and in `docs/model-wind.md`: roughness length for the friction velocity, shear
+//! default here and in `docs/model.md`: roughness length for the friction velocity, shear
 //! exponent, tower radii, grid size, duration and step.
 
 use serde::{Deserialize, Serialize};

@@ -10,7 +10,7 @@
 //!
 //! Deviation: eq. 34 multiplies the shadow factor by the disc-mean V_shear (eq. 33); here it
 //! multiplies the local sheared speed, so that the shadow is a relative deficit at the point
-//! itself (docs/model-wind.md). The mean flow has no v or w component.
+//! itself (docs/model.md). The mean flow has no v or w component.
 
 use crate::config::{ShearForm, WindConfig};
 use crate::inflow::Inflow;
