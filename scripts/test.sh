@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test of windtrain, Rust and Python, from a fresh checkout: formatting, clippy, cargo test
-# (numerics built optimised, see [profile.test]; clippy --all-targets also type-checks the benches), the Python module built by maturin into a local
-# virtual environment (.venv) with its test dependencies, pytest, and mypy's stubtest.
+# (numerics built optimised, see [profile.test]), every criterion bench run once in its test mode
+# (release build, short fields), the Python module built by maturin into a local virtual
+# environment (.venv) with its test dependencies, pytest, and mypy's stubtest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,6 +17,9 @@ cargo clippy --workspace --all-targets --quiet -- -D warnings
 
 step "cargo test"
 cargo test --workspace
+
+step "benches, each run once (criterion --test; WINDTRAIN_BENCH_QUICK=1 skips the 600 s wind fields)"
+WINDTRAIN_BENCH_QUICK=1 cargo bench --benches --quiet -- --test
 
 step "Python module: venv, pip install .[test]"
 PY=${PYTHON:-python3}
