@@ -19,33 +19,9 @@ use pyo3::types::PyDict;
 use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_json::Value;
-use windtrain::core::{ConfigFormat, Validate};
+use windtrain::core::{ConfigFormat, Validate, merge};
 
 use crate::errors::{IntoPyErr, PyResultExt};
-
-/// Merge `over` into `base`: objects recursively, anything else replaced; an object whose `kind`
-/// tag differs replaces the old one (the rule windtrain-core's loader applies).
-pub fn merge(base: &mut Value, over: Value) {
-    match (base, over) {
-        (Value::Object(b), Value::Object(o)) => {
-            let tags_differ =
-                matches!((b.get("kind"), o.get("kind")), (Some(x), Some(y)) if x != y);
-            if tags_differ {
-                *b = o;
-                return;
-            }
-            for (k, v) in o {
-                match b.get_mut(&k) {
-                    Some(slot) => merge(slot, v),
-                    None => {
-                        b.insert(k, v);
-                    }
-                }
-            }
-        }
-        (b, o) => *b = o,
-    }
-}
 
 /// A Python object (dict, list, number, string, bool) as a JSON value tree; `what` names the
 /// argument in the error message.

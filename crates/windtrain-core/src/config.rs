@@ -60,8 +60,9 @@ fn parse_text(text: &str, format: ConfigFormat, source_name: &str) -> Result<Val
     }
 }
 
-/// Merge `over` into `base`: objects recursively, anything else replaced.
-fn merge(base: &mut Value, over: Value) {
+/// Merge `over` into `base`: objects recursively, anything else replaced; an object whose `kind`
+/// tag differs replaces the old one instead of being merged into it.
+pub fn merge(base: &mut Value, over: Value) {
     match (base, over) {
         (Value::Object(b), Value::Object(o)) => {
             let tags_differ =

@@ -13,7 +13,9 @@ pub mod progress;
 pub mod threads;
 pub mod validate;
 
-pub use config::{ConfigFormat, apply_override, from_str_strict, load, load_value, to_string};
+pub use config::{
+    ConfigFormat, apply_override, from_str_strict, load, load_value, merge, to_string,
+};
 pub use progress::{Cancelled, Progress};
 pub use threads::with_threads;
 pub use validate::{ConfigError, Validate};
