@@ -245,7 +245,15 @@ pub struct AeroRunConfig {
     /// Let the run go past the end of its wind field by repeating the field in time, with a
     /// warning (off: an error naming the field, its length and the run's).
     pub wind_wrap: bool,
+    /// Yaw misalignment of the rotor axis from the mean wind (`+x`), rad, positive turning the
+    /// axis towards `+y` (counter-clockwise seen from above, as OpenFAST's `NacYaw` in a wind
+    /// along `+x`); at most 0.7854 rad (45 deg) either way. Time march only.
+    pub yaw_misalignment_rad: f64,
 }
+
+/// Largest yaw misalignment a run accepts, rad (45 deg, rounded up so 45 deg passes): beyond it the
+/// skewed-wake BEM correction is outside its validated range.
+pub const MAX_YAW_MISALIGNMENT_RAD: f64 = 0.7854;
 
 impl Default for AeroRunConfig {
     fn default() -> Self {
@@ -258,6 +266,7 @@ impl Default for AeroRunConfig {
             record_elements: false,
             control: ControlConfig::default(),
             wind_wrap: false,
+            yaw_misalignment_rad: 0.0,
         }
     }
 }
@@ -274,6 +283,13 @@ impl Validate for AeroRunConfig {
             -360.0,
             360.0,
             "deg",
+        )?;
+        in_range(
+            "yaw_misalignment_rad",
+            self.yaw_misalignment_rad,
+            -MAX_YAW_MISALIGNMENT_RAD,
+            MAX_YAW_MISALIGNMENT_RAD,
+            "rad",
         )?;
         if self.duration_s / self.dt_s > 1e8 {
             return Err(ConfigError::inconsistent(

@@ -28,11 +28,26 @@ const SPACE_TOLERANCE_M: f64 = 1e-3;
 /// y = -s cos(cone) sin(psi) and z = H + s (cos(cone) cos(tilt) cos(psi) + sin(cone) sin(tilt));
 /// both are linear in s, so the outermost element bounds them over all azimuths.
 pub fn rotor_query_box_m(turbine: &Turbine) -> ([f64; 2], [f64; 2]) {
+    rotor_query_box_yawed_m(turbine, 0.0)
+}
+
+/// [`rotor_query_box_m`] of the rotor yawed by `yaw_rad` about the vertical: z is unchanged; the
+/// unyawed blade axis b0 = (b_x, b_y) turns into y = s (b_x sin(yaw) + b_y cos(yaw)), with
+/// b_x = cos(cone) sin(tilt) cos(psi) - sin(cone) cos(tilt) and b_y = -cos(cone) sin(psi), whose
+/// largest magnitude over psi is at most
+/// s (cos(cone) sqrt(sin^2(tilt) sin^2(yaw) + cos^2(yaw)) + sin(cone) cos(tilt) |sin(yaw)|)
+/// (exactly s cos(cone) at yaw 0).
+pub fn rotor_query_box_yawed_m(turbine: &Turbine, yaw_rad: f64) -> ([f64; 2], [f64; 2]) {
     let s = turbine.blade.r_m.iter().cloned().fold(0.0_f64, f64::max);
     let (sc, cc) = turbine.cone_rad.sin_cos();
     let (st, ct) = turbine.tilt_rad.sin_cos();
     let h = turbine.hub_height_m;
-    let y = s * cc;
+    let y = if yaw_rad == 0.0 {
+        s * cc
+    } else {
+        let (sg, cg) = yaw_rad.sin_cos();
+        s * (cc * (st * st * sg * sg + cg * cg).sqrt() + (sc * ct * sg).abs())
+    };
     let z_mid = s * sc * st;
     let z_half = s * cc * ct;
     (
@@ -51,12 +66,12 @@ pub fn check_inflow(
     let Some(ext) = inflow.extent() else {
         return Ok(Vec::new());
     };
-    check_space(turbine, &ext)?;
+    check_space(turbine, run.yaw_misalignment_rad, &ext)?;
     check_time(run, &ext)
 }
 
-fn check_space(turbine: &Turbine, ext: &InflowExtent) -> Result<(), AeroError> {
-    let (y, z) = rotor_query_box_m(turbine);
+fn check_space(turbine: &Turbine, yaw_rad: f64, ext: &InflowExtent) -> Result<(), AeroError> {
+    let (y, z) = rotor_query_box_yawed_m(turbine, yaw_rad);
     let mut missing = Vec::new();
     let tol = SPACE_TOLERANCE_M;
     if y[0] < ext.y_range_m[0] - tol || y[1] > ext.y_range_m[1] + tol {

@@ -13,6 +13,19 @@
 //! `Vy = Omega r cos(cone) - V . e_t`. Element force per span `f = Fn m + Ft e_t`; rotor torque is
 //! the moment about `n`, thrust the force along `n`.
 //!
+//! Yaw misalignment `gamma` (run option `yaw_misalignment_rad`, time march only) turns the whole
+//! rotor about the vertical `z`: `n`, `e_y`, `e_up` (and so `b`, `m`, `e_t`) are rotated by
+//! `R_z(gamma)`; positive `gamma` turns the rotor axis from `+x` towards `+y` (counter-clockwise
+//! seen from above, OpenFAST's `NacYaw` sense). At `gamma = 0` the frames are the unrotated ones
+//! exactly.
+//!
+//! Blade root moments (per blade, about the root at span `r_root` = hub radius, in the coned
+//! unpitched frame: OpenFAST's `c` system): flap (out-of-plane, OpenFAST `RootMyc`)
+//! `sum w_i Fn_i (s_i - r_root)`, positive bending downwind; edge (in-plane, `RootMxc`)
+//! `sum w_i Ft_i (s_i - r_root)`, positive in the driving sense; aerodynamic loads only (no blade
+//! mass or gravity: the turbine data have no blade mass). The blade's torque about the shaft is
+//! `cos(cone) (M_edge + r_root sum w_i Ft_i)`.
+//!
 //! Integration over the span: trapezoid rule with zero load added at the hub and the tip radius
 //! (so the tip load is exactly zero), as CCBlade does.
 
@@ -54,9 +67,22 @@ pub(crate) fn rotor_axes(tilt_rad: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
     ([ct, 0.0, -st], [0.0, 1.0, 0.0], [st, 0.0, ct])
 }
 
+/// [`rotor_axes`] turned about the vertical by the yaw misalignment `yaw_rad` (positive from `+x`
+/// towards `+y`); exactly [`rotor_axes`] at `yaw_rad = 0`.
 #[inline]
-pub(crate) fn blade_frame(tilt_rad: f64, cone_rad: f64, psi_rad: f64) -> BladeFrame {
+pub(crate) fn rotor_axes_yawed(tilt_rad: f64, yaw_rad: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
     let (n, ey, eup) = rotor_axes(tilt_rad);
+    if yaw_rad == 0.0 {
+        return (n, ey, eup);
+    }
+    let (sg, cg) = yaw_rad.sin_cos();
+    let rz = |v: [f64; 3]| [cg * v[0] - sg * v[1], sg * v[0] + cg * v[1], v[2]];
+    (rz(n), rz(ey), rz(eup))
+}
+
+#[inline]
+pub(crate) fn blade_frame(tilt_rad: f64, cone_rad: f64, yaw_rad: f64, psi_rad: f64) -> BladeFrame {
+    let (n, ey, eup) = rotor_axes_yawed(tilt_rad, yaw_rad);
     let (sp, cp) = psi_rad.sin_cos();
     let (sc, cc) = cone_rad.sin_cos();
     let mut e_r = [0.0; 3];
@@ -80,15 +106,23 @@ pub(crate) struct BladeLoads {
     pub force_n: [f64; 3],
     pub moment_n_m: [f64; 3],
     pub counts: StatusCounts,
+    /// Out-of-plane (flap) root bending moment `sum w Fn (s - r_root)`, N m (positive downwind).
+    pub flap_moment_n_m: f64,
+    /// In-plane (edge) root bending moment `sum w Ft (s - r_root)`, N m (positive driving).
+    pub edge_moment_n_m: f64,
+    /// Summed tangential force `sum w Ft`, N.
+    pub tangential_force_n: f64,
 }
 
-/// Solve every element of one blade at azimuth `psi` and integrate. `wind(i, y, z)` returns the
-/// global wind velocity at element `i`; `phi_prev` holds the warm-start angles and is updated;
+/// Solve every element of one blade at azimuth `psi` of a rotor yawed by `yaw_rad` and integrate.
+/// `wind(i, y, z)` returns the global wind velocity at element `i` (sampled at the element's
+/// lateral and vertical position; its downwind offset `x` is not used, see docs/model.md); `phi_prev` holds the warm-start angles and is updated;
 /// `out` receives the element solutions.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn blade_loads(
     turbine: &Turbine,
     weights_m: &[f64],
+    yaw_rad: f64,
     psi_rad: f64,
     omega_rad_s: f64,
     pitch_rad: f64,
@@ -98,7 +132,7 @@ pub(crate) fn blade_loads(
     mut modify: impl FnMut(usize, &ElementInput, ElementSolution) -> ElementSolution,
 ) -> Result<BladeLoads, AeroError> {
     let c = turbine.constants();
-    let fr = blade_frame(turbine.tilt_rad, turbine.cone_rad, psi_rad);
+    let fr = blade_frame(turbine.tilt_rad, turbine.cone_rad, yaw_rad, psi_rad);
     let cc = turbine.cone_rad.cos();
     let bl = &turbine.blade;
     let mut loads = BladeLoads::default();
@@ -125,6 +159,10 @@ pub(crate) fn blade_loads(
         out[i] = sol;
         loads.counts.add(sol.status);
         let w = weights_m[i];
+        let arm = s - turbine.hub_radius_m;
+        loads.flap_moment_n_m += w * sol.fn_n_per_m * arm;
+        loads.edge_moment_n_m += w * sol.ft_n_per_m * arm;
+        loads.tangential_force_n += w * sol.ft_n_per_m;
         let mut f = [0.0; 3];
         for k in 0..3 {
             f[k] = w * (sol.fn_n_per_m * fr.m[k] + sol.ft_n_per_m * fr.e_t[k]);
@@ -334,6 +372,7 @@ pub(crate) fn steady_point_with(
         let l = blade_loads(
             turbine,
             weights,
+            0.0,
             psi,
             omega,
             op.pitch_rad,

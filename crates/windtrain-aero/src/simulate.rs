@@ -4,6 +4,18 @@
 //! ([`crate::dynamic_inflow`], as AeroDyn's DBEMT). Produces the hub (low-speed-shaft) torque the
 //! gear stage needs (paper section 2.4, eqs. 37-38 at every time step).
 //!
+//! Yaw misalignment (`AeroRunConfig::yaw_misalignment_rad`, gamma): the rotor axes are turned
+//! about the vertical by gamma (`crate::rotor`); each element samples the wind at its yawed lateral
+//! and vertical position (its downwind offset is neglected, as that of cone and tilt), the inflow
+//! is projected on the yawed element frame (axial `V . m`; the in-plane cross-flow enters the
+//! tangential inflow through `V . e_t` and so varies with azimuth), and the quasi-steady axial
+//! induction of each element gets the Glauert / Pitt-Peters skewed-wake correction (AeroDyn's
+//! `SkewMod = 2`): `a_skew = a [1 + 15 pi / 32 tan(chi / 2) (r / R) sin(psi)]` with the wake skew
+//! `chi = (0.6 a + 1) gamma` (signed), before the loads (and before the Oye filter when dynamic
+//! inflow is on). `sin(psi)` is `+1` on the side of the disc the in-plane wind blows towards
+//! (the downwind side, deepest in the skewed wake) for `gamma > 0`. At `gamma = 0` none of this
+//! runs and the results are bit-identical to the unyawed march.
+//!
 //! One step is two parts, each its own function: the rotor solution at the step's time, azimuth,
 //! speed and pitch (`solve_rotor`), then the record of the step (`AeroTimeSeries::push_step`,
 //! `ElementRecord::store`). In a controlled run ([`crate::control`]) the controller is called
@@ -21,8 +33,8 @@ use crate::bem::{ElementSolution, RotorConstants, StatusCounts, loads_with_induc
 use crate::control::{ControlMode, FixedSpeedController, RoscoController, RoscoParams};
 use crate::discon::Discon;
 use crate::dynamic_inflow::DynamicInflow;
-use crate::rotor::{blade_loads, blank_solution, dot, rotor_axes};
-use crate::{AeroError, AeroRunConfig, Turbine};
+use crate::rotor::{blade_loads, blank_solution, dot, rotor_axes_yawed};
+use crate::{AeroError, AeroRunConfig, ElementStatus, Turbine};
 use windtrain_core::Validate;
 
 /// Largest number of no-valid-phi events kept in detail (all are counted).
@@ -104,6 +116,14 @@ pub struct AeroTimeSeries {
     pub blade_torque_n_m: Vec<Vec<f64>>,
     /// Thrust of each blade, N: `blade_thrust_n[blade][step]`.
     pub blade_thrust_n: Vec<Vec<f64>>,
+    /// Out-of-plane (flapwise, coned frame: OpenFAST `RootMyc`) aerodynamic root bending moment
+    /// of each blade, N m, positive bending downwind: `sum_i w_i Fn_i (r_i - r_root)`,
+    /// `[blade][step]`.
+    pub blade_root_flap_moment_n_m: Vec<Vec<f64>>,
+    /// In-plane (edgewise, coned frame: OpenFAST `RootMxc`) aerodynamic root bending moment of
+    /// each blade, N m, positive in the driving sense: `sum_i w_i Ft_i (r_i - r_root)`,
+    /// `[blade][step]` (no blade mass or gravity).
+    pub blade_root_edge_moment_n_m: Vec<Vec<f64>>,
     /// In-plane hub force along the lateral axis `e_y`, N.
     pub hub_force_y_n: Vec<f64>,
     /// In-plane hub force along the in-plane up axis `e_up`, N.
@@ -158,6 +178,12 @@ impl AeroTimeSeries {
             power_w: Vec::with_capacity(n_steps),
             blade_torque_n_m: (0..n_blades).map(|_| Vec::with_capacity(n_steps)).collect(),
             blade_thrust_n: (0..n_blades).map(|_| Vec::with_capacity(n_steps)).collect(),
+            blade_root_flap_moment_n_m: (0..n_blades)
+                .map(|_| Vec::with_capacity(n_steps))
+                .collect(),
+            blade_root_edge_moment_n_m: (0..n_blades)
+                .map(|_| Vec::with_capacity(n_steps))
+                .collect(),
             hub_force_y_n: Vec::with_capacity(n_steps),
             hub_force_z_n: Vec::with_capacity(n_steps),
             hub_moment_y_n_m: Vec::with_capacity(n_steps),
@@ -267,12 +293,14 @@ pub(crate) struct RotorGeometry {
     pub consts: RotorConstants,
     /// Area weights `w_i r_i / (B sum_j w_j r_j)` of the rotor-average wind, -.
     pub area_weights: Vec<f64>,
+    /// Yaw misalignment of the rotor axis from `+x` about the vertical, rad.
+    pub yaw_rad: f64,
 }
 
 impl RotorGeometry {
-    /// Geometry of `turbine`.
-    pub(crate) fn new(turbine: &Turbine) -> Self {
-        let (n_axis, e_y, e_up) = rotor_axes(turbine.tilt_rad);
+    /// Geometry of `turbine` yawed by `yaw_rad` (positive from `+x` towards `+y`).
+    pub(crate) fn new(turbine: &Turbine, yaw_rad: f64) -> Self {
+        let (n_axis, e_y, e_up) = rotor_axes_yawed(turbine.tilt_rad, yaw_rad);
         let weights_m = turbine
             .blade
             .trapezoid_weights(turbine.hub_radius_m, turbine.tip_radius_m);
@@ -289,6 +317,7 @@ impl RotorGeometry {
             e_y,
             e_up,
             consts: turbine.constants(),
+            yaw_rad,
         }
     }
 }
@@ -372,9 +401,13 @@ pub(crate) fn solve_rotor(
         let filter = &mut state.inflow_filter;
         let a_acc = &mut a_sum;
         let u_acc = &mut out.rotor_wind_m_s;
+        let yaw = rotor.yaw_rad;
+        // skewed-wake factor of the axial induction without `chi`: 15 pi/32 (1/R) sin(psi)
+        let skew_k = 15.0 * PI / 32.0 / turbine.tip_radius_m * psi.sin();
         let l = blade_loads(
             turbine,
             &rotor.weights_m,
+            yaw,
             psi,
             omega_rad_s,
             pitch_rad,
@@ -399,12 +432,35 @@ pub(crate) fn solve_rotor(
             &mut state.sols[off..off + ne],
             |i, input, s: ElementSolution| {
                 *a_acc += s.a;
-                if !dynamic {
+                if yaw == 0.0 && !dynamic {
                     return s;
                 }
-                let qs = [s.a * input.vx_m_s, s.a_prime * input.vy_m_s];
+                // the skewed-wake axial induction (normal-region elements of a yawed rotor)
+                let skewed = (yaw != 0.0 && s.status == ElementStatus::Converged).then(|| {
+                    let chi = (0.6 * s.a + 1.0) * yaw;
+                    s.a * (1.0 + skew_k * (0.5 * chi).tan() * input.r_m)
+                });
+                let with_induction = |a: f64| {
+                    loads_with_induced_velocity(
+                        &rotor.consts,
+                        input,
+                        turbine.blade.polar(i),
+                        a * input.vx_m_s,
+                        s.a_prime * input.vy_m_s,
+                        s.status,
+                        s.loss_factor,
+                    )
+                };
+                let quasi_steady = skewed.map_or(s, with_induction);
+                if !dynamic {
+                    return quasi_steady;
+                }
+                let qs = [
+                    skewed.unwrap_or(s.a) * input.vx_m_s,
+                    s.a_prime * input.vy_m_s,
+                ];
                 match filter.filter(off + i, i, qs) {
-                    None => s,
+                    None => quasi_steady,
                     Some(w) => loads_with_induced_velocity(
                         &rotor.consts,
                         input,
@@ -426,6 +482,8 @@ pub(crate) fn solve_rotor(
         out.counts.no_valid_phi += l.counts.no_valid_phi;
         ts.blade_torque_n_m[b].push(dot(l.moment_n_m, rotor.n_axis));
         ts.blade_thrust_n[b].push(dot(l.force_n, rotor.n_axis));
+        ts.blade_root_flap_moment_n_m[b].push(l.flap_moment_n_m);
+        ts.blade_root_edge_moment_n_m[b].push(l.edge_moment_n_m);
         if l.counts.no_valid_phi > 0 {
             record_no_valid_phi(turbine, state, b, t, ts);
         }
@@ -492,7 +550,7 @@ fn simulate_prescribed(
     let omega = Turbine::omega_rad_s(turbine.rotor_speed_rpm);
     let psi0 = run.initial_azimuth_deg.to_radians();
     progress.add_total(n_steps as u64);
-    let rotor = RotorGeometry::new(turbine);
+    let rotor = RotorGeometry::new(turbine, run.yaw_misalignment_rad);
     let mut state = MarchState::new(turbine, inflow.hub_mean_speed_m_s(), run.dt_s);
     let mut ts = AeroTimeSeries::with_capacity(turbine.n_blades, n_steps, omega);
     let mut rec = run
@@ -580,7 +638,7 @@ fn simulate_controlled(
     let eta = d.gearbox_efficiency * d.generator_efficiency;
     let mut psi = run.initial_azimuth_deg.to_radians();
     progress.add_total(n_steps as u64);
-    let rotor = RotorGeometry::new(turbine);
+    let rotor = RotorGeometry::new(turbine, run.yaw_misalignment_rad);
     let mut state = MarchState::new(turbine, inflow.hub_mean_speed_m_s(), dt);
     let mut ts = AeroTimeSeries::with_capacity(turbine.n_blades, n_steps, omega);
     ts.generator_torque_n_m.reserve_exact(n_steps);
