@@ -176,19 +176,46 @@ impl FixedSpeedController {
         let mut pitch = Vec::with_capacity(n);
         let mut sens = Vec::with_capacity(n);
         let db = 0.25f64.to_radians();
+        // rated wind speed of each schedule point found so far, m/s
+        let mut rated_v: Vec<f64> = Vec::with_capacity(n);
         for j in 0..n {
             let b = (lo + j as f64 * cfg.schedule_step_deg).min(hi).to_radians();
-            // Illinois (modified regula falsi) in wind speed for P(V, b) = rated on
-            // [2, 40] m/s, to 1e-3 m/s (far closer than a gain needs); pitch angles that need
-            // more than 40 m/s are beyond cut-out and end the schedule (the last gains are held)
-            let (mut a, mut c) = (2.0, 40.0);
-            let (mut fa, mut fc) = (power(a, b)? - p_rated, power(c, b)? - p_rated);
-            if fc < 0.0 {
-                break;
+            // Illinois (modified regula falsi) in wind speed for P(V, b) = rated, to 1e-3 m/s (far
+            // closer than a gain needs). The rated wind grows smoothly with pitch, so the bracket
+            // is first sought around the extrapolation of the previous points (half-widths 0.25,
+            // 1 and 4 m/s: two steady points each, against ~10 Illinois steps on the whole
+            // range); failing that, on [2, 40] m/s, where pitch angles that need more than 40 m/s
+            // are beyond cut-out and end the schedule (the last gains are held).
+            let guess = match rated_v.as_slice() {
+                [] => None,
+                [v1] => Some(v1 + 0.5),
+                [.., v0, v1] => Some(2.0 * v1 - v0),
+            };
+            let mut bracket = None;
+            if let Some(g) = guess {
+                for half in [0.25, 1.0, 4.0] {
+                    let (a, c) = ((g - half).max(2.0), (g + half).min(40.0));
+                    let (fa, fc) = (power(a, b)? - p_rated, power(c, b)? - p_rated);
+                    if fa <= 0.0 && fc >= 0.0 {
+                        bracket = Some((a, c, fa, fc));
+                        break;
+                    }
+                }
             }
-            if fa > 0.0 {
-                continue; // rated power already at 2 m/s: not an operating point
-            }
+            let (mut a, mut c, mut fa, mut fc) = match bracket {
+                Some(x) => x,
+                None => {
+                    let (a, c) = (2.0, 40.0);
+                    let (fa, fc) = (power(a, b)? - p_rated, power(c, b)? - p_rated);
+                    if fc < 0.0 {
+                        break;
+                    }
+                    if fa > 0.0 {
+                        continue; // rated power already at 2 m/s: not an operating point
+                    }
+                    (a, c, fa, fc)
+                }
+            };
             let mut side = 0;
             let mut v = c;
             for _ in 0..60 {
@@ -214,6 +241,7 @@ impl FixedSpeedController {
                 }
             }
             let g = (power(v, b + db)? - power(v, b - db)?) / (2.0 * db);
+            rated_v.push(v);
             pitch.push(b);
             sens.push(g);
         }
