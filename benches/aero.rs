@@ -10,7 +10,9 @@
 //!   16 m/s with shear, Oye on, prescribed 12.1 rpm and 11.95 deg against the rotor-speed degree
 //!   of freedom with the ROSCO DISCON.IN controller from the same point; the paper turbine at
 //!   16 m/s prescribed against the fixed-speed pitch regulation (which tunes its gain schedule
-//!   with the steady solver once per run).
+//!   with the steady solver once per run); `*_quasi_steady` the same pairs with the default
+//!   quasi-steady induction (the default run, where the march is cheapest and the controller's
+//!   share largest).
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -174,6 +176,42 @@ fn benches(c: &mut Criterion) {
                 .len()
         })
     });
+    // the same four with quasi-steady induction (the default `dynamic_inflow = false`)
+    let qs = |r: &AeroRunConfig| AeroRunConfig {
+        dynamic_inflow: false,
+        ..r.clone()
+    };
+    let cases = [
+        (
+            "nrel5mw_prescribed_16mps_quasi_steady",
+            &t16,
+            &shear16,
+            qs(&dyn_run),
+        ),
+        (
+            "nrel5mw_rosco_16mps_quasi_steady",
+            &t16,
+            &shear16,
+            qs(&rosco_run),
+        ),
+        (
+            "paper_prescribed_16mps_quasi_steady",
+            &paper,
+            &shear_p16,
+            qs(&dyn_run),
+        ),
+        (
+            "paper_fixed_speed_pitch_16mps_quasi_steady",
+            &paper,
+            &shear_p16,
+            qs(&fixed_run),
+        ),
+    ];
+    for (name, turbine, wind, r) in &cases {
+        g.bench_function(*name, |b| {
+            b.iter(|| simulate(turbine, *wind, r, &Progress::new()).unwrap().len())
+        });
+    }
     g.finish();
 }
 

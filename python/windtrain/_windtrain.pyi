@@ -397,6 +397,7 @@ class AeroRunConfig:
         record_elements: _Bool = ...,
         control: dict[str, Any] = ...,
         wind_wrap: _Bool = ...,
+        yaw_misalignment_rad: _Float = ...,
     ) -> Self: ...
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> Self: ...
@@ -417,6 +418,7 @@ class AeroRunConfig:
         record_elements: _Bool = ...,
         control: dict[str, Any] = ...,
         wind_wrap: _Bool = ...,
+        yaw_misalignment_rad: _Float = ...,
     ) -> Self: ...
     def __getitem__(self, path: str, /) -> Any: ...
     def __eq__(self, other: object, /) -> bool: ...
@@ -450,6 +452,9 @@ class AeroRunConfig:
     @property
     def wind_wrap(self) -> bool:
         """Let the run go past the end of its wind field by repeating the field in time, with a warning (off: an error naming the field, its length and the run's). (-)"""
+    @property
+    def yaw_misalignment_rad(self) -> float:
+        """Yaw misalignment of the rotor axis from the mean wind (`+x`), rad, positive turning the axis towards `+y` (counter-clockwise seen from above, as OpenFAST's `NacYaw` in a wind along `+x`); at most 0.7854 rad (45 deg) either way. Time march only. (rad)"""
 
 @final
 class GearboxConfig:

@@ -690,7 +690,10 @@ class PerformanceTable(_DictResult):
 
 class RotorRun(_DictResult):
     """:meth:`Turbine.simulate`'s result: ``time_s`` (nt,), per-step series (N, N m, W, m/s) and
-    per-blade series (n_blades, nt); units in the names."""
+    per-blade series (n_blades, nt), among them the aerodynamic root bending moments
+    ``blade_root_flap_moment_n_m`` (out-of-plane, positive downwind) and
+    ``blade_root_edge_moment_n_m`` (in-plane, positive driving), coned frame as OpenFAST's
+    RootMyc / RootMxc; units in the names."""
 
     def _series(self) -> tuple[dict[str, Array], dict[str, Array]]:
         nt = np.asarray(self.time_s).size

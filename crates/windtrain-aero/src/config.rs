@@ -251,10 +251,6 @@ pub struct AeroRunConfig {
     pub yaw_misalignment_rad: f64,
 }
 
-/// Largest yaw misalignment a run accepts, rad (45 deg, rounded up so 45 deg passes): beyond it the
-/// skewed-wake BEM correction is outside its validated range.
-pub const MAX_YAW_MISALIGNMENT_RAD: f64 = 0.7854;
-
 impl Default for AeroRunConfig {
     fn default() -> Self {
         AeroRunConfig {
@@ -284,11 +280,13 @@ impl Validate for AeroRunConfig {
             360.0,
             "deg",
         )?;
+        // 45 deg (rounded up so that 45 deg passes): beyond it the skewed-wake BEM correction is
+        // outside the range it was validated for
         in_range(
             "yaw_misalignment_rad",
             self.yaw_misalignment_rad,
-            -MAX_YAW_MISALIGNMENT_RAD,
-            MAX_YAW_MISALIGNMENT_RAD,
+            -0.7854,
+            0.7854,
             "rad",
         )?;
         if self.duration_s / self.dt_s > 1e8 {

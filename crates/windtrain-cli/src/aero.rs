@@ -155,7 +155,7 @@ pub struct AeroArgs {
     /// warning is printed and recorded; without it such a run is an error).
     #[arg(long)]
     wind_wrap: bool,
-    /// Output directory (aero.csv and summary.json).
+    /// Output directory (aero.csv, aero.out and summary.json).
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Write into DIR even if it holds another kind of result or another scenario's (the earlier
@@ -486,7 +486,16 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
     let wall_s = t0.elapsed().as_secs_f64();
     a.common.warn(&run.warnings);
     let path = a.out.join("aero.csv");
-    run.table()?.write_csv(&path)?;
+    let table = run.table()?;
+    table.write_csv(&path)?;
+    // the same channels as an OpenFAST-style text table (root moments as RootMyc/RootMxc)
+    table.write_openfast_out(
+        &a.out.join("aero.out"),
+        &format!(
+            "windtrain aero: {} s, seed {}, yaw misalignment {} rad",
+            cfg.aero.duration_s, scenario.simulation.seed, cfg.aero.yaw_misalignment_rad
+        ),
+    )?;
     let ts = &run.series;
     let n = ts.len().max(1) as f64;
     let q = &ts.hub_torque_n_m;
@@ -526,7 +535,7 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
         wall_s,
     };
     windtrain_study::timeseries::write_json(&a.out.join("summary.json"), &s)?;
-    dir.finish(&["aero.csv", "summary.json"])?;
+    dir.finish(&["aero.csv", "aero.out", "summary.json"])?;
     let text = format!(
         "wind: {source}\nwrote {} ({} samples, dt {} s) for {}: hub torque mean {:.4} MN m, std {:.1} kN m, range {:.4}..{:.4} MN m; mean power {:.3} MW; elements no valid phi: {}; {:.2} s",
         path.display(),

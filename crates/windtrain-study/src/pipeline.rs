@@ -394,8 +394,11 @@ fn push_rotor_channels(
 impl RotorRun {
     /// Everything the rotor recorded as a table (`aero.csv` of `windtrain aero`): the channels of
     /// `rotor.csv`, then `Blade{b}Thrust` (N), `HubForceY`/`HubForceZ` (N),
-    /// `HubMomentY`/`HubMomentZ` (N m), `HubWindSpeed` (m/s) and the element status counts
-    /// `Converged`, `Fallback`, `NoValidPhi` (elements per step).
+    /// `HubMomentY`/`HubMomentZ` (N m), `HubWindSpeed` (m/s), the element status counts
+    /// `Converged`, `Fallback`, `NoValidPhi` (elements per step), then the aerodynamic blade root
+    /// moments `RootMyc{b}` (out-of-plane / flap) and `RootMxc{b}` (in-plane / edge), N m, named
+    /// after OpenFAST's coned-frame channels (`AeroTimeSeries::blade_root_flap_moment_n_m` and
+    /// `blade_root_edge_moment_n_m`).
     pub fn table(&self) -> Result<TimeSeries, StudyError> {
         let a = &self.series;
         let mut ts = TimeSeries::new(a.time_s.clone());
@@ -419,6 +422,12 @@ impl RotorRun {
         ts.push("Converged", "-", count(&a.n_converged))?;
         ts.push("Fallback", "-", count(&a.n_fallback))?;
         ts.push("NoValidPhi", "-", count(&a.n_no_valid_phi))?;
+        for (b, v) in a.blade_root_flap_moment_n_m.iter().enumerate() {
+            ts.push(&format!("RootMyc{}", b + 1), "N m", v.clone())?;
+        }
+        for (b, v) in a.blade_root_edge_moment_n_m.iter().enumerate() {
+            ts.push(&format!("RootMxc{}", b + 1), "N m", v.clone())?;
+        }
         Ok(ts)
     }
 }
