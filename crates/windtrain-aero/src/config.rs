@@ -268,6 +268,9 @@ impl Default for AeroRunConfig {
 }
 
 impl Validate for AeroRunConfig {
+    // the yaw bound 0.7854 rad is 45 deg rounded up on purpose (so 45 deg passes), written as a
+    // literal so that the Python config docs generator reads the range; not an approximate pi/4
+    #[allow(clippy::approx_constant)]
     fn validate(&self) -> Result<(), ConfigError> {
         in_range("dt_s", self.dt_s, 1e-5, 1.0, "s")?;
         positive("duration_s", self.duration_s, "s")?;
