@@ -11,11 +11,16 @@ from windtrain import AeroRunConfig, Turbine
 def test_yaw_misalignment_is_validated_by_name():
     assert AeroRunConfig().yaw_misalignment_rad == 0.0
     assert AeroRunConfig(yaw_misalignment_rad=0.5).yaw_misalignment_rad == 0.5
-    for bad in (0.8, -1.0, float("nan"), float("inf")):
+    for bad in (0.8, -1.0):
         with pytest.raises(windtrain.ConfigError) as e:
             AeroRunConfig(yaw_misalignment_rad=bad)
         assert e.value.field == "yaw_misalignment_rad"
         assert "0.7854" in str(e.value)
+    # non-finite values are refused on the way in (the config travels as JSON, which has no NaN),
+    # still naming the field
+    for bad in (float("nan"), float("inf")):
+        with pytest.raises(windtrain.ConfigError, match="yaw_misalignment_rad"):
+            AeroRunConfig(yaw_misalignment_rad=bad)
 
 
 def test_root_moments_are_on_the_result_and_balance_the_hub_torque():
