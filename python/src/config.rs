@@ -27,33 +27,154 @@ use crate::errors::{IntoPyErr, PyResultExt};
 /// value tree, with the shortcuts of [`shortcuts`] expanded; `what` names the argument in the
 /// error message.
 pub fn to_value(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
-    let plain = plain_python(obj)?;
-    let mut v = pythonize::depythonize::<Value>(&plain).map_err(|e| {
-        crate::errors::config_error(
-            Some(what),
-            format!("{what}: cannot be read as configuration: {e}"),
-        )
-    })?;
+    let mut v = bounded_value(obj, what)?;
     shortcuts(&mut v)?;
     Ok(v)
 }
 
+/// Deepest nesting of dicts and lists accepted as configuration (the deepest real section,
+/// `study.sweep[i]`, is 3 levels; a self-referential dict is refused here instead of overflowing
+/// the stack).
+pub const MAX_DEPTH: usize = 64;
+
+/// Most values (dict entries, list items, numpy array elements) accepted in one configuration:
+/// far above any real one (a few hundred), far below what exhausts memory.
+pub const MAX_ITEMS: usize = 1_000_000;
+
+/// A Python object as a JSON value tree, bounded: nesting deeper than [`MAX_DEPTH`] (a
+/// self-referential dict or list) or more than [`MAX_ITEMS`] values is a `ConfigError` naming
+/// `what` and where, before anything recursive (pythonize, serde) sees it.
+pub fn bounded_value(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
+    let plain = bounded_plain(obj, what, false)?;
+    pythonize::depythonize::<Value>(&plain).map_err(|e| {
+        crate::errors::config_error(
+            Some(what),
+            format!("{what}: cannot be read as configuration: {e}"),
+        )
+    })
+}
+
+/// `obj` as plain Python (numpy values as numbers and lists), checked against [`MAX_DEPTH`] and
+/// [`MAX_ITEMS`]: safe to hand to pythonize. Non-finite floats are refused, named, unless
+/// `nonfinite_ok` (result data, where NaN marks a missing statistic).
+pub fn bounded_plain<'py>(
+    obj: &Bound<'py, PyAny>,
+    what: &str,
+    nonfinite_ok: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut walk = Walk {
+        what,
+        items: 0,
+        path: Vec::new(),
+        nonfinite_ok,
+    };
+    plain_python(obj, &mut walk)
+}
+
+/// The state of one bounded walk over a Python object.
+struct Walk<'a> {
+    what: &'a str,
+    items: usize,
+    /// Keys (or `[index]`) from the top to the current value.
+    path: Vec<String>,
+    /// Whether NaN and infinities pass (result data) or are refused (configuration).
+    nonfinite_ok: bool,
+}
+
+impl Walk<'_> {
+    /// The current position as `what.key[3].key`, at most the first 8 steps.
+    fn at(&self) -> String {
+        let mut s = self.what.to_string();
+        for (i, k) in self.path.iter().enumerate() {
+            if i == 8 {
+                s.push_str("...");
+                break;
+            }
+            if !k.starts_with('[') {
+                s.push('.');
+            }
+            s.push_str(k);
+        }
+        s
+    }
+
+    /// The dotted field path of the current value (`wind.mean_speed_m_s`, `planet_angles_deg[1]`),
+    /// or the argument's name at the top.
+    fn field(&self) -> String {
+        let mut s = String::new();
+        for k in &self.path {
+            if !s.is_empty() && !k.starts_with('[') {
+                s.push('.');
+            }
+            s.push_str(k);
+        }
+        if s.is_empty() {
+            self.what.to_string()
+        } else {
+            s
+        }
+    }
+
+    fn count(&mut self, n: usize) -> PyResult<()> {
+        self.items = self.items.saturating_add(n);
+        if self.items > MAX_ITEMS {
+            return Err(crate::errors::config_error(
+                Some(self.what),
+                format!(
+                    "{}: more than {MAX_ITEMS} values (at {}); a configuration is far smaller: \
+                     pass large data as arrays to the functions that take them",
+                    self.what,
+                    self.at()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn enter(&mut self, key: String) -> PyResult<()> {
+        self.path.push(key);
+        if self.path.len() > MAX_DEPTH {
+            return Err(crate::errors::config_error(
+                Some(self.what),
+                format!(
+                    "{}: nested more than {MAX_DEPTH} levels deep (at {}); a configuration is a \
+                     few levels deep (is a dict or list inside itself?)",
+                    self.what,
+                    self.at()
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// `obj` with numpy scalars (`np.int64(3)`, `np.float32(9.5)`, `np.bool_(True)`) and arrays
-/// turned into Python numbers and lists (numpy's own `tolist`), inside dicts, lists and tuples.
-fn plain_python<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+/// turned into Python numbers and lists (numpy's own `tolist`), inside dicts, lists and tuples;
+/// bounded in depth and size (see [`bounded_value`]).
+fn plain_python<'py>(obj: &Bound<'py, PyAny>, walk: &mut Walk<'_>) -> PyResult<Bound<'py, PyAny>> {
     use pyo3::types::{PyList, PyTuple};
     let py = obj.py();
     if let Ok(d) = obj.cast::<PyDict>() {
+        walk.count(d.len())?;
         let out = PyDict::new(py);
         for (k, v) in d.iter() {
-            out.set_item(k, plain_python(&v)?)?;
+            let key = k
+                .str()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|_| "?".into());
+            walk.enter(key)?;
+            out.set_item(k, plain_python(&v, walk)?)?;
+            walk.path.pop();
         }
         return Ok(out.into_any());
     }
     if obj.is_instance_of::<PyList>() || obj.is_instance_of::<PyTuple>() {
+        walk.count(obj.len()?)?;
         let out = PyList::empty(py);
-        for v in obj.try_iter()? {
-            out.append(plain_python(&v?)?)?;
+        for (i, v) in obj.try_iter()?.enumerate() {
+            walk.enter(format!("[{i}]"))?;
+            out.append(plain_python(&v?, walk)?)?;
+            walk.path.pop();
         }
         return Ok(out.into_any());
     }
@@ -63,7 +184,33 @@ fn plain_python<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         .and_then(|m| m.extract())
         .unwrap_or_default();
     if module == "numpy" && obj.hasattr("tolist")? {
-        return obj.call_method0("tolist");
+        // The size first, so a huge array is refused before `tolist` builds it as objects.
+        if let Ok(n) = obj.getattr("size").and_then(|n| n.extract::<usize>())
+            && walk.items.saturating_add(n) > MAX_ITEMS
+        {
+            walk.count(n)?;
+        }
+        if let Ok(nd) = obj.getattr("ndim").and_then(|n| n.extract::<usize>())
+            && walk.path.len() + nd > MAX_DEPTH
+        {
+            walk.enter(format!("[{nd}-D array]"))?;
+        }
+        // Walked again as Python numbers and lists (non-finite values are named there).
+        return plain_python(&obj.call_method0("tolist")?, walk);
+    }
+    if let Ok(f) = obj.cast::<pyo3::types::PyFloat>()
+        && !f.value().is_finite()
+        && !walk.nonfinite_ok
+    {
+        // Refused here, named, rather than becoming JSON null ("invalid type: null").
+        let field = walk.field();
+        return Err(crate::errors::config_error(
+            Some(&field),
+            format!(
+                "{field} = {} is not a finite number (NaN and infinities are refused)",
+                f.value()
+            ),
+        ));
     }
     Ok(obj.clone())
 }
@@ -114,7 +261,80 @@ where
     if let Some(o) = over {
         merge(&mut t, o);
     }
+    // An enum value in another case or with `_` for `-` (`"IEC"`, `"Paper_Product"`) is the
+    // variant it spells: each such value is corrected in turn (a few at most) and the load
+    // retried; anything else is the loader's error as it is.
+    for _ in 0..16 {
+        match windtrain::core::load_value::<T>(t.clone(), &[]) {
+            Ok(c) => return Ok(c),
+            Err(e) => {
+                if !fix_variant_spelling(&mut t, &e) {
+                    return Err(e.into_py_err());
+                }
+            }
+        }
+    }
     windtrain::core::load_value::<T>(t, &[]).py_err()
+}
+
+/// Correct the value an "unknown variant" error is about when it matches exactly one expected
+/// variant up to case and `_`/`-`; whether it did.
+fn fix_variant_spelling(tree: &mut Value, e: &windtrain::core::ConfigError) -> bool {
+    let windtrain::core::ConfigError::Parse { message, .. } = e else {
+        return false;
+    };
+    let Some((path, rest)) = message.split_once(": unknown variant `") else {
+        return false;
+    };
+    // A section that deserialises itself adds its own level: `wind: spectrum`.
+    let path = path.replace(": ", ".");
+    let Some((given, rest)) = rest.split_once('`') else {
+        return false;
+    };
+    let Some((_, expected)) = rest.split_once("expected") else {
+        return false;
+    };
+    let norm = |s: &str| s.to_ascii_lowercase().replace('_', "-");
+    let matches: Vec<&str> = expected
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .filter(|v| norm(v) == norm(given))
+        .collect();
+    let [variant] = matches[..] else {
+        return false;
+    };
+    let mut node = tree;
+    for seg in path.split('.') {
+        let (key, index) = match seg.split_once('[') {
+            Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
+            None => (seg, None),
+        };
+        if !key.is_empty() {
+            match node.get_mut(key) {
+                Some(n) => node = n,
+                None => return false,
+            }
+        }
+        if let Some(i) = index {
+            match node.get_mut(i) {
+                Some(n) => node = n,
+                None => return false,
+            }
+        }
+    }
+    // The value itself, or the `kind` tag of an internally tagged section.
+    if node.as_str() == Some(given) {
+        *node = Value::String(variant.to_string());
+        return true;
+    }
+    if let Some(k) = node.get_mut("kind")
+        && k.as_str() == Some(given)
+    {
+        *k = Value::String(variant.to_string());
+        return true;
+    }
+    false
 }
 
 /// Keyword arguments as a value tree (empty object when there are none).

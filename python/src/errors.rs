@@ -2,7 +2,9 @@
 //!
 //! `WindtrainError` is the base of every windtrain exception; `ConfigError` (also a `ValueError`)
 //! is bad input; `SimulationError` is a run that failed (for example went unstable);
-//! `CancelledError` is a run stopped by a cancel request; file-system failures are `OSError`.
+//! `CancelledError` is a run stopped by a cancel request; file-system failures are `OSError`
+//! (a configuration file that cannot be read is `ConfigFileError`, both a `ConfigError` and an
+//! `OSError`).
 //! Ctrl-C during a long call raises Python's own `KeyboardInterrupt`. `WindtrainWarning` (a
 //! `UserWarning`) carries the library's warnings, each emitted once per call.
 //!
@@ -79,11 +81,42 @@ pub fn config_error_type(py: Python<'_>) -> PyResult<Bound<'_, PyType>> {
     Ok(ty.bind(py).clone())
 }
 
+/// `ConfigFileError(ConfigError, OSError)`: a configuration file that cannot be read. Bad input
+/// as the CLI classifies it (exit code 2, `except ConfigError`), and a file-system failure as the
+/// module promises (`except OSError`).
+static CONFIG_FILE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// The `ConfigFileError` class.
+pub fn config_file_error_type(py: Python<'_>) -> PyResult<Bound<'_, PyType>> {
+    let ty = CONFIG_FILE_ERROR.get_or_try_init(py, || -> PyResult<Py<PyType>> {
+        let bases = PyTuple::new(
+            py,
+            [
+                config_error_type(py)?.into_any(),
+                py.get_type::<pyo3::exceptions::PyOSError>().into_any(),
+            ],
+        )?;
+        let ns = PyDict::new(py);
+        ns.set_item(
+            "__doc__",
+            "A configuration file that cannot be read: a ConfigError and an OSError.",
+        )?;
+        ns.set_item("__module__", "windtrain")?;
+        let t = py
+            .import("builtins")?
+            .getattr("type")?
+            .call1(("ConfigFileError", bases, ns))?;
+        Ok(t.cast_into::<PyType>()?.unbind())
+    })?;
+    Ok(ty.bind(py).clone())
+}
+
 /// Add the exception and warning types to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("WindtrainError", py.get_type::<WindtrainError>())?;
     m.add("ConfigError", config_error_type(py)?)?;
+    m.add("ConfigFileError", config_file_error_type(py)?)?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
     m.add("CancelledError", py.get_type::<CancelledError>())?;
     m.add("WindtrainWarning", py.get_type::<WindtrainWarning>())?;
@@ -151,7 +184,27 @@ pub trait IntoPyErr {
 impl IntoPyErr for windtrain::core::ConfigError {
     fn into_py_err(self) -> PyErr {
         // A configuration file that cannot be read is bad input too: ConfigError, field None.
-        config_error(field_of(&self).as_deref(), self.to_string())
+        // A dict's type errors read `wind.spectrum: unknown variant ...`, without the CLI's
+        // source prefix (`dict: `), which names nothing the Python user wrote.
+        let message = match &self {
+            windtrain::core::ConfigError::Parse {
+                source_name,
+                message,
+            } if source_name == "dict" => message.clone(),
+            windtrain::core::ConfigError::Io { .. } => {
+                let message = self.to_string();
+                return Python::attach(|py| match config_file_error_type(py) {
+                    Ok(t) => {
+                        let err = PyErr::from_type(t, message);
+                        let _ = err.value(py).setattr("field", py.None());
+                        err
+                    }
+                    Err(_) => pyo3::exceptions::PyOSError::new_err(message),
+                });
+            }
+            _ => self.to_string(),
+        };
+        config_error(field_of(&self).as_deref(), message)
     }
 }
 
@@ -192,7 +245,9 @@ fn gear_field(e: &windtrain::gear::GearError) -> Option<String> {
     match e {
         E::Config(c) => field_of(c),
         E::StepAboveLimit { .. } => Some("step_s".into()),
-        E::Torque(_) => Some("torque".into()),
+        // The driving torque (a torque argument, or the rotor's in a scenario) is the input at
+        // fault when the load-sharing window carries no net load.
+        E::Torque(_) | E::NoLoad { .. } => Some("torque".into()),
         _ => None,
     }
 }
@@ -274,6 +329,28 @@ pub fn field_of(e: &windtrain::core::ConfigError) -> Option<String> {
     match e {
         E::OutOfRange { field, .. } | E::UnknownField { field, .. } => Some(field.clone()),
         E::Inconsistent { fields, .. } => Some(fields.clone()),
-        E::Parse { .. } | E::Io { .. } => None,
+        E::Parse { message, .. } => parse_path(message),
+        E::Io { .. } => None,
     }
+}
+
+/// The field path a serde message starts with (`wind.spectrum: unknown variant ...` ->
+/// `wind.spectrum`; a section that deserialises itself adds its own level: `wind: grid_ny: ...`
+/// -> `wind.grid_ny`), if it starts with one.
+fn parse_path(message: &str) -> Option<String> {
+    let is_path = |p: &str| {
+        !p.is_empty()
+            && p.chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']' | '-'))
+    };
+    let mut parts: Vec<&str> = Vec::new();
+    let mut rest = message;
+    while let Some((head, tail)) = rest.split_once(": ") {
+        if !is_path(head) {
+            break;
+        }
+        parts.push(head);
+        rest = tail;
+    }
+    (!parts.is_empty()).then(|| parts.join("."))
 }

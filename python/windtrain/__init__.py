@@ -13,7 +13,9 @@ environment's ``RAYON_NUM_THREADS`` or ``OMP_NUM_THREADS``, else every core), sh
 
 Errors: ``ConfigError`` (also a ``ValueError``; ``.field`` names the dotted field path) for bad
 input, ``SimulationError`` for a run that failed (e.g. went unstable), ``CancelledError`` for a
-cancelled call; all derive from ``WindtrainError``. File-system failures are ``OSError``. The
+cancelled call; all derive from ``WindtrainError``. File-system failures are ``OSError`` (a
+configuration file that cannot be read is ``ConfigFileError``, both a ``ConfigError`` and an
+``OSError``). The
 class follows the same classification as the CLI's exit code (2 = ``ConfigError``). Warnings
 (e.g. a mesh stiffness far from ISO 6336) are emitted once each as ``WindtrainWarning``.
 """
@@ -26,6 +28,7 @@ from windtrain._windtrain import (
     BtsField,
     CancelledError,
     ConfigError,
+    ConfigFileError,
     GearboxConfig,
     GearModel,
     GearSimConfig,
@@ -116,6 +119,7 @@ __all__ = [
     # errors
     "WindtrainError",
     "ConfigError",
+    "ConfigFileError",
     "SimulationError",
     "CancelledError",
     "WindtrainWarning",
