@@ -98,8 +98,8 @@ fn free_from(path: &str, v: &Bound<'_, PyAny>) -> PyResult<FreeParameter> {
 #[pyfunction]
 #[pyo3(signature = (
     scenario = None, *, targets, free, conditions = None, paper_table3 = false, tolerance = 1e-4,
-    max_iterations = 60, superpose = true, extra_starts = 6, out = None, n_threads = None,
-    progress = false
+    max_iterations = 60, superpose = true, extra_starts = 6, out = None, overwrite = false,
+    n_threads = None, progress = false
 ))]
 #[allow(clippy::too_many_arguments)]
 pub fn calibrate<'py>(
@@ -114,9 +114,14 @@ pub fn calibrate<'py>(
     superpose: bool,
     extra_starts: i64,
     out: Option<std::path::PathBuf>,
+    overwrite: bool,
     n_threads: Option<i64>,
     progress: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if let Some(path) = &out {
+        // Checked before the work: a file of a recorded result is not replaced by surprise.
+        crate::outdir::check_file(path, "calibrated scenario", overwrite)?;
+    }
     let base = PyScenario::extract_arg(scenario, "scenario")?;
     let mut spec = CalibrationSpec::default();
     for (k, v) in targets.iter() {

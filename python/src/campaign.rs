@@ -46,11 +46,13 @@ pub fn run_campaign<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let c = resolve(config)?;
     let threads = runner::threads_arg(n_threads)?;
+    let record = open_record(&c, &out, overwrite)?;
     let status = CampaignStatus::new();
     let r = runner::run(py, "campaign", threads, progress, |p| {
         study_campaign::run_campaign(&c, &out, overwrite, p, &status)
     })?
     .py_err()?;
+    crate::outdir::finish_written(record)?;
     pythonize::pythonize(py, &r).py_err()
 }
 
@@ -64,8 +66,23 @@ pub fn campaign_plan(
     overwrite: bool,
 ) -> PyResult<Vec<String>> {
     let c = resolve(config)?;
+    let record = open_record(&c, &out, overwrite)?;
     let files = study_campaign::plan(&c, &out, overwrite).py_err()?;
+    crate::outdir::finish_written(record)?;
     Ok(files.iter().map(|p| p.display().to_string()).collect())
+}
+
+/// The output-folder record of a campaign (kind `campaign`, the campaign's own hash), taken
+/// before any work: another kind of result in `out` is refused unless `overwrite`, and a second
+/// campaign run into the folder is kept out by the lock. (`run_case` takes no lock: its workers
+/// share the planned folder.)
+fn open_record(
+    c: &ResolvedCampaign,
+    out: &std::path::Path,
+    overwrite: bool,
+) -> PyResult<windtrain::core::OutDir> {
+    windtrain::core::OutDir::open(out, "campaign", &c.hash, overwrite)
+        .map_err(crate::outdir::outdir_err)
 }
 
 /// Run one case file into `out/cases/<id>.json` (a finished result of the same case is kept

@@ -18,6 +18,7 @@ mod errors;
 mod fatigue;
 mod gear;
 mod openfast;
+mod outdir;
 mod paper;
 mod parity;
 mod pipeline;
@@ -48,6 +49,7 @@ fn _windtrain(m: &Bound<'_, PyModule>) -> PyResult<()> {
     parity::register(m)?;
     calibrate::register(m)?;
     campaign::register(m)?;
+    outdir::register(m)?;
     m.add_function(wrap_pyfunction!(_debug_spin, m)?)?;
     m.add_function(wrap_pyfunction!(_debug_panic, m)?)?;
     Ok(())

@@ -59,10 +59,15 @@ impl PyPaperReport {
     }
 
     /// Write `out/report.html` and `out/summary.json` (the CLI's writer); returns the two paths.
-    fn write(&self, py: Python<'_>, out: PathBuf) -> PyResult<(String, String)> {
+    /// The folder records a `paper` result of the report's scenario; a folder holding another
+    /// kind or scenario is refused unless `overwrite`.
+    #[pyo3(signature = (out, *, overwrite = false))]
+    fn write(&self, py: Python<'_>, out: PathBuf, overwrite: bool) -> PyResult<(String, String)> {
         let r = &self.inner;
+        let dir = crate::outdir::open(&out, "paper", &r.scenario, overwrite)?;
         py.detach(|| windtrain::study::write_paper(r, &out))
             .py_err()?;
+        crate::outdir::finish(dir, &["report.html", "summary.json"])?;
         Ok((
             path_text(&out.join("report.html")),
             path_text(&out.join("summary.json")),
@@ -132,9 +137,10 @@ impl PyPaperReport {
 /// `windtrain paper` from Python: run the analyses in `only` (all when empty or None) on the
 /// scenario (`full`: the CLI's `--full` grids and lengths). With `out`, cases are written to
 /// `out/<analysis>/cases/` as they complete (`resume` reuses them) and `report.html` +
-/// `summary.json` are written at the end, exactly as the CLI does.
+/// `summary.json` are written at the end, exactly as the CLI does; the folder records a `paper`
+/// result of the scenario (another kind or scenario there is refused unless `overwrite`).
 #[pyfunction]
-#[pyo3(signature = (scenario = None, *, only = None, full = false, out = None, resume = false, n_threads = None, progress = false))]
+#[pyo3(signature = (scenario = None, *, only = None, full = false, out = None, resume = false, overwrite = false, n_threads = None, progress = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn paper_report(
     py: Python<'_>,
@@ -143,6 +149,7 @@ pub fn paper_report(
     full: bool,
     out: Option<PathBuf>,
     resume: bool,
+    overwrite: bool,
     n_threads: Option<i64>,
     progress: bool,
 ) -> PyResult<PyPaperReport> {
@@ -169,6 +176,11 @@ pub fn paper_report(
         &warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
     )?;
     let threads = runner::threads_arg(n_threads)?;
+    // The folder is checked and locked before any work, as the CLI does.
+    let record = out
+        .as_deref()
+        .map(|d| crate::outdir::open(d, "paper", &s, overwrite))
+        .transpose()?;
     let dir = out.clone();
     let r = runner::run(py, "paper", threads, progress, |p| {
         windtrain::study::run_paper(&s, &only, dir.as_deref(), resume, p)
@@ -177,6 +189,9 @@ pub fn paper_report(
     if let Some(d) = &out {
         py.detach(|| windtrain::study::write_paper(&r, d))
             .py_err()?;
+    }
+    if let Some(rec) = record {
+        crate::outdir::finish_written(rec)?;
     }
     Ok(PyPaperReport { inner: r })
 }
@@ -214,7 +229,9 @@ fn left_right_from(obj: &Bound<'_, PyAny>, key: &str) -> PyResult<LeftRight> {
 
 /// A Python mapping (or dataclass attribute) turned into a serde struct.
 fn depy<T: serde::de::DeserializeOwned>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<T> {
-    pythonize::depythonize(obj).map_err(|e| config_error(Some(what), format!("{what}: {e}")))
+    // Bounded first (depth and size), so a self-referential dict is an error, not a crash.
+    let plain = crate::config::bounded_plain(obj, what, true)?;
+    pythonize::depythonize(&plain).map_err(|e| config_error(Some(what), format!("{what}: {e}")))
 }
 
 /// A `windtrain.RunResult` (the Python object) back into the Rust run the writers take.
@@ -276,13 +293,23 @@ fn run_from(result: &Bound<'_, PyAny>) -> PyResult<RunResult> {
 }
 
 /// `windtrain run --out DIR`'s files from a run result: rotor.csv, gear.csv, windtrain.out,
-/// scenario.toml and summary.json, through the CLI's writer; returns the paths written.
+/// scenario.toml and summary.json, through the CLI's writer; returns the paths written. The
+/// folder records the run (kind `run`, the scenario's hash) as the CLI's does; a folder holding
+/// another kind of result or another scenario's is refused unless `overwrite`.
 #[pyfunction]
-pub fn write_run(py: Python<'_>, result: &Bound<'_, PyAny>, out: PathBuf) -> PyResult<Vec<String>> {
+#[pyo3(signature = (result, out, *, overwrite = false))]
+pub fn write_run(
+    py: Python<'_>,
+    result: &Bound<'_, PyAny>,
+    out: PathBuf,
+    overwrite: bool,
+) -> PyResult<Vec<String>> {
     let r = run_from(result)?;
+    let dir = crate::outdir::open(&out, "run", &r.scenario, overwrite)?;
     let files = py
         .detach(|| windtrain::study::write_run(&r, &out))
         .py_err()?;
+    crate::outdir::finish(dir, &files)?;
     Ok(files.iter().map(|p| path_text(p)).collect())
 }
 

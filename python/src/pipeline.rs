@@ -99,9 +99,33 @@ fn emit(py: Python<'_>, warnings: &[Warning]) -> PyResult<()> {
 /// Rotor loads from a mapping with the keys of [`aero_dict`] (an `AeroSeries` or a dict).
 fn aero_from(obj: &Bound<'_, PyAny>) -> PyResult<AeroSeries> {
     let what = "aero";
+    if obj.is_none() || !obj.hasattr("__getitem__")? {
+        return Err(config_error(
+            Some(what),
+            format!(
+                "aero must be rotor loads (an AeroSeries from aero_stage, or a dict with time_s, \
+                 azimuth_rad, hub_torque_n_m, blade_torque_n_m, thrust_n, power_w, \
+                 hub_mean_speed_m_s), not {}",
+                obj.get_type().name()?
+            ),
+        ));
+    }
+    let item = |key: &str| {
+        obj.get_item(key).map_err(|_| {
+            config_error(
+                Some(&format!("{what}.{key}")),
+                format!("{what} has no `{key}`"),
+            )
+        })
+    };
     let blade: Vec<Vec<f64>> = {
-        let item = obj.get_item("blade_torque_n_m")?;
-        let a: numpy::PyArrayLike2<'_, f64, numpy::AllowTypeChange> = item.extract()?;
+        let a: numpy::PyArrayLike2<'_, f64, numpy::AllowTypeChange> =
+            item("blade_torque_n_m")?.extract().map_err(|e| {
+                config_error(
+                    Some("aero.blade_torque_n_m"),
+                    format!("aero.blade_torque_n_m must be a 2-D array (blade, sample): {e}"),
+                )
+            })?;
         a.as_array()
             .rows()
             .into_iter()
@@ -115,7 +139,12 @@ fn aero_from(obj: &Bound<'_, PyAny>) -> PyResult<AeroSeries> {
         blade_torque_n_m: blade,
         thrust_n: vec_item(obj, "thrust_n", what)?,
         power_w: vec_item(obj, "power_w", what)?,
-        hub_mean_speed_m_s: obj.get_item("hub_mean_speed_m_s")?.extract()?,
+        hub_mean_speed_m_s: item("hub_mean_speed_m_s")?.extract().map_err(|e| {
+            config_error(
+                Some("aero.hub_mean_speed_m_s"),
+                format!("aero.hub_mean_speed_m_s must be a number (m/s): {e}"),
+            )
+        })?,
     })
 }
 
@@ -183,9 +212,12 @@ pub fn gear_stage<'py>(
 /// paper's Figs. 12-15). With `out`, each case's result is written to `out/cases/<id>.json` as it
 /// finishes; with `resume` too, finished cases are read back instead of recomputed (so a sweep
 /// stopped by Ctrl-C continues where it stopped). `aero` (rotor loads, e.g. read from an OpenFAST
-/// output) drives every case instead of the scenario's wind and rotor stages.
+/// output) drives every case instead of the scenario's wind and rotor stages. The `out` folder
+/// records a `sweep` of this scenario and axes, as `windtrain run` does for a scenario with
+/// `[[study.sweep]]`: another kind of result or another sweep there is refused unless
+/// `overwrite`.
 #[pyfunction]
-#[pyo3(signature = (scenario, axes, *, out = None, resume = false, n_threads = None, progress = false, aero = None))]
+#[pyo3(signature = (scenario, axes, *, out = None, resume = false, overwrite = false, n_threads = None, progress = false, aero = None))]
 #[allow(clippy::too_many_arguments)] // plain inputs, each a distinct knob
 pub fn sweep<'py>(
     py: Python<'py>,
@@ -193,6 +225,7 @@ pub fn sweep<'py>(
     axes: &Bound<'py, PyDict>,
     out: Option<std::path::PathBuf>,
     resume: bool,
+    overwrite: bool,
     n_threads: Option<i64>,
     progress: bool,
     aero: Option<&Bound<'py, PyAny>>,
@@ -226,6 +259,21 @@ pub fn sweep<'py>(
     // it validates the axes like a scenario file's [[study.sweep]], takes the gear-only shortcut
     // and records failed cases instead of stopping; `aero` replaces the wind and rotor stages.
     let threads = runner::threads_arg(n_threads)?;
+    // The folder's record: the scenario with its axes as `[[study.sweep]]` (the CLI's hash of
+    // the same sweep), and the given rotor loads' hash when they replace the rotor stage.
+    let record = match &out {
+        Some(dir) => {
+            let mut s = base.clone();
+            s.study.sweep = axis_list.clone();
+            let scen = serde_json::to_value(&s).map_err(|e| config_error(None, e.to_string()))?;
+            let what = match &given_aero {
+                None => scen,
+                Some(a) => serde_json::json!({"scenario": scen, "aero": crate::outdir::hash_of(a)?}),
+            };
+            Some(crate::outdir::open(dir, "sweep", &what, overwrite)?)
+        }
+        None => None,
+    };
     let result = runner::run(py, "sweep", threads, progress, |p| {
         windtrain::study::sweep_scenario_with_aero(
             &base,
@@ -237,6 +285,9 @@ pub fn sweep<'py>(
         )
     })?
     .py_err()?;
+    if let Some(rec) = record {
+        crate::outdir::finish_written(rec)?;
+    }
     emit(py, &result.warnings)?;
     let failures = result.failures();
     if !failures.is_empty() {

@@ -195,8 +195,17 @@ impl PyWindField {
 
     /// Write a TurbSim `.bts` (ID 8 if `periodic`, else 7): totals = turbulence + shear, like
     /// TurbSim (the tower shadow is applied by the aerodynamics, not stored).
-    #[pyo3(signature = (path, *, periodic = true))]
-    fn write_bts(&self, py: Python<'_>, path: std::path::PathBuf, periodic: bool) -> PyResult<()> {
+    /// A file that a recorded result in the folder lists (a run's `wind.bts`) is replaced only
+    /// with `overwrite=True`.
+    #[pyo3(signature = (path, *, periodic = true, overwrite = false))]
+    fn write_bts(
+        &self,
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        periodic: bool,
+        overwrite: bool,
+    ) -> PyResult<()> {
+        crate::outdir::check_file(&path, "wind field", overwrite)?;
         let f = &self.inner;
         py.detach(|| windtrain::wind::write_bts(f, &path, periodic))
             .py_err()
@@ -205,23 +214,34 @@ impl PyWindField {
     /// Write the field in the format the path's extension names: `.bts` (TurbSim, periodic),
     /// `.npz` (numpy), `.nc` (netCDF with CF names and units, through xarray), or a name without
     /// extension (a HAWC2 folder of u.bin, v.bin, w.bin). Any other extension is a ValueError.
-    /// Returns the format's name (`"bts"`, `"npz"`, `"netcdf"`, `"hawc2"`).
-    fn write(slf: &Bound<'_, Self>, path: std::path::PathBuf) -> PyResult<String> {
+    /// Returns the format's name (`"bts"`, `"npz"`, `"netcdf"`, `"hawc2"`). The HAWC2 folder
+    /// records a `wind` result of the field's configuration (a folder holding another kind of
+    /// result or another field's is refused unless `overwrite`); a single file that a recorded
+    /// result in its folder lists is replaced only with `overwrite=True`.
+    #[pyo3(signature = (path, *, overwrite = false))]
+    fn write(slf: &Bound<'_, Self>, path: std::path::PathBuf, overwrite: bool) -> PyResult<String> {
         let py = slf.py();
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
         let f = &slf.get().inner;
+        if ext.is_none() {
+            let dir = crate::outdir::open(&path, "wind", f.config(), overwrite)?;
+            py.detach(|| windtrain::wind::write_hawc2(f, &path))
+                .py_err()?;
+            crate::outdir::finish(dir, &["u.bin", "v.bin", "w.bin", "windtrain.hawc"])?;
+            return Ok("hawc2".into());
+        }
+        if matches!(ext.as_deref(), Some("bts" | "npz" | "nc")) {
+            crate::outdir::check_file(&path, "wind field", overwrite)?;
+        }
         match ext.as_deref() {
             Some("bts") => py
                 .detach(|| windtrain::wind::write_bts(f, &path, true))
                 .py_err()?,
             Some("npz") => py
                 .detach(|| windtrain::wind::write_npz(f, &path))
-                .py_err()?,
-            None => py
-                .detach(|| windtrain::wind::write_hawc2(f, &path))
                 .py_err()?,
             Some("nc") => {
                 py.import("windtrain._xarray")?
@@ -234,11 +254,10 @@ impl PyWindField {
                     format!("path: unknown extension `.{other}`; write knows {WRITE_FORMATS}"),
                 ));
             }
+            // Handled above (a HAWC2 folder).
+            None => {}
         }
-        Ok(match ext.as_deref() {
-            None => "hawc2".into(),
-            Some(e) => e.to_string(),
-        })
+        Ok(ext.unwrap_or_else(|| "hawc2".into()))
     }
 
     fn __repr__(&self) -> String {
@@ -481,6 +500,15 @@ fn query<'py>(
         Ok(a.as_array().iter().copied().collect())
     };
     let (ys, zs, ts) = (flat(0)?, flat(1)?, flat(2)?);
+    // A NaN coordinate would be clamped to a grid corner and return a plausible velocity.
+    for (name, v) in [("y_m", &ys), ("z_m", &zs), ("t_s", &ts)] {
+        if let Some((k, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(config_error(
+                Some(name),
+                format!("{name} = {x} at point {k} is not a finite number"),
+            ));
+        }
+    }
     let out: Vec<f64> = py.detach(|| {
         ys.iter()
             .zip(&zs)

@@ -66,6 +66,7 @@ def sweep(
     *,
     out: str | os.PathLike[str] | None = None,
     resume: bool = False,
+    overwrite: bool = False,
     n_threads: int | None = None,
     progress: bool = False,
     aero: AeroSeries | Mapping[str, Any] | None = None,
@@ -78,17 +79,25 @@ def sweep(
 
     With ``out``, each finished case is written to ``out/cases/<id>.json`` at once; with
     ``resume=True`` too, cases already there are read back instead of recomputed, so a sweep
-    interrupted by Ctrl-C continues where it stopped.
+    interrupted by Ctrl-C continues where it stopped. The folder records a ``sweep`` of this
+    scenario and these axes (as ``windtrain run`` with ``[[study.sweep]]``); a folder holding
+    another kind of result or another sweep raises ``ConfigError`` unless ``overwrite=True``.
 
     With ``aero`` (rotor loads, e.g. ``windtrain.read_openfast("run.outb").aero_series()``) those
     loads drive every case instead of the scenario's wind and rotor stages (gearbox axes only).
     """
+    if not isinstance(axes, Mapping):
+        raise TypeError(
+            "axes must be a mapping {\"dotted.path\": values}, e.g. "
+            f"{{\"gearbox.planet_support_n_per_m\": [1e8, 2e8]}}, not {type(axes).__name__}"
+        )
     return SweepResult._from_native(
         _native.sweep(
             _scn(scenario),
             dict(axes),
             out=out,
             resume=resume,
+            overwrite=overwrite,
             n_threads=n_threads,
             progress=progress,
             aero=aero,

@@ -61,8 +61,13 @@ class CalibrationResult:
             self.sensitivity, index=list(self.targets), columns=list(self.values)
         )
 
-    def write(self, path: str | os.PathLike[str]) -> None:
-        """Write the calibrated scenario (TOML with the fit as a header comment)."""
+    def write(self, path: str | os.PathLike[str], *, overwrite: bool = False) -> None:
+        """Write the calibrated scenario (TOML with the fit as a header comment). A file that a
+        recorded result in the folder lists (a run's ``scenario.toml``) is replaced only with
+        ``overwrite=True``."""
+        from windtrain import _windtrain as _native
+
+        _native._check_output_file(os.fspath(path), "calibrated scenario", overwrite=overwrite)
         tmp = os.fspath(path) + ".partial"
         with open(tmp, "w", encoding="utf-8") as f:
             f.write(self.toml)
@@ -85,6 +90,7 @@ def calibrate(
     superpose: bool = True,
     extra_starts: int = 6,
     out: str | os.PathLike[str] | None = None,
+    overwrite: bool = False,
     n_threads: int | None = None,
     progress: bool = False,
 ) -> CalibrationResult:
@@ -98,7 +104,8 @@ def calibrate(
     ``conditions`` are ``path=value`` overrides in force while the targets are evaluated and not
     written to the calibrated scenario; ``paper_table3=True`` adds the paper's Table 3 first-row
     case (shear exponent 0, wind shear only, the report's case length). With ``out`` the calibrated
-    scenario is written there. Bad targets or paths raise ``ConfigError`` naming them; infeasible
+    scenario is written there (a file that a recorded result in that folder lists, e.g. a run's
+    ``scenario.toml``, is replaced only with ``overwrite=True``). Bad targets or paths raise ``ConfigError`` naming them; infeasible
     targets are not an error: ``feasible`` is False and ``verdict`` gives the closest values.
     """
     scn = dict(scenario) if isinstance(scenario, Mapping) else scenario
@@ -113,6 +120,7 @@ def calibrate(
         superpose=superpose,
         extra_starts=extra_starts,
         out=os.fspath(out) if out is not None else None,
+        overwrite=overwrite,
         n_threads=n_threads,
         progress=progress,
     )

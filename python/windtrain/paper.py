@@ -292,10 +292,11 @@ class PaperReport:
         cols = ["section_id", "section", "claim", "agreement", "evidence", "paper_reports"]
         return pd.DataFrame(rows, columns=cols)
 
-    def write(self, out_dir: str | os.PathLike[str]) -> tuple[str, str]:
+    def write(self, out_dir: str | os.PathLike[str], *, overwrite: bool = False) -> tuple[str, str]:
         """Write ``out_dir/report.html`` and ``out_dir/summary.json`` (the CLI's writer); returns
-        the two paths."""
-        html, js = self._native.write(os.fspath(out_dir))
+        the two paths. The folder records a ``paper`` result of this scenario; a folder holding
+        another kind or scenario raises ``ConfigError`` unless ``overwrite=True``."""
+        html, js = self._native.write(os.fspath(out_dir), overwrite=overwrite)
         return os.fspath(html), os.fspath(js)
 
     def _repr_html_(self) -> str:
@@ -329,6 +330,7 @@ def report(
     full: bool = False,
     out: str | os.PathLike[str] | None = None,
     resume: bool = False,
+    overwrite: bool = False,
     n_threads: int | None = None,
     progress: bool = False,
 ) -> PaperReport:
@@ -340,6 +342,8 @@ def report(
     ``out``, grid and table cases are written to ``out/<analysis>/cases/`` as they complete
     (``resume=True`` reuses them) and ``report.html`` + ``summary.json`` are written at the end,
     exactly as the CLI does; without it nothing is written until :meth:`PaperReport.write`.
+    The folder records a ``paper`` result of the scenario; a folder holding another kind of
+    result or another scenario's raises ``ConfigError`` unless ``overwrite=True``.
     """
     if isinstance(only, str):
         only = [a.strip() for a in only.split(",") if a.strip()]
@@ -349,6 +353,7 @@ def report(
         full=full,
         out=None if out is None else os.fspath(out),
         resume=resume,
+        overwrite=overwrite,
         n_threads=n_threads,
         progress=progress,
     ))

@@ -324,13 +324,21 @@ class RunResult(_Summary):
             planet_sharing=d.get("planet_sharing", {}),
         )
 
-    def write(self, out_dir: str | os.PathLike[str]) -> list[str]:
+    def write(self, out_dir: str | os.PathLike[str], *, overwrite: bool = False) -> list[str]:
         """Write the files ``windtrain run --out DIR`` writes, through the same Rust writer:
         ``rotor.csv``, ``gear.csv``, ``windtrain.out`` (OpenFAST text), ``scenario.toml`` and
-        ``summary.json``. Returns the paths written."""
+        ``summary.json``. Returns the paths written.
+
+        The folder records what wrote it (``.windtrain-output.json``: a ``run`` of this
+        scenario, as the CLI's); a folder holding another kind of result or another scenario's
+        raises ``ConfigError`` (a ``ValueError``) naming the folder and what it holds, unless
+        ``overwrite=True`` (then the earlier result's files not written again are removed)."""
         from windtrain import _windtrain as _native
 
-        return [os.fspath(p) for p in _native.write_run(self, os.fspath(out_dir))]
+        return [
+            os.fspath(p)
+            for p in _native.write_run(self, os.fspath(out_dir), overwrite=overwrite)
+        ]
 
     def global_sl(self) -> dict[str, float]:
         """Eq. 40's four global coefficients ``{"sp_left": SL, ...}``."""
