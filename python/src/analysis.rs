@@ -44,6 +44,24 @@ pub fn window_stats<'py>(
     transient_s: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
     let t = time_s.as_array().to_vec();
+    // A NaN time would silently drop samples, a decreasing one mis-weight them.
+    if let Some((k, x)) = t.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(config_error(
+            Some("time_s"),
+            format!("time_s[{k}] = {x} is not a finite number"),
+        ));
+    }
+    if let Some(k) = t.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(config_error(
+            Some("time_s"),
+            format!(
+                "time_s must increase: time_s[{}] = {} follows time_s[{k}] = {}",
+                k + 1,
+                t[k + 1],
+                t[k]
+            ),
+        ));
+    }
     let s = rows(&sl);
     let st = loadsharing::window_stats(&t, &s, transient_s).py_err()?;
     pythonize::pythonize(py, &st).py_err()

@@ -293,6 +293,9 @@ pub fn paper_effect_runs(
     Ok(PyEffectRuns { inner: r })
 }
 
+/// Most values [`log_space`] makes.
+const MAX_LOG_SPACE: usize = 10_000_000;
+
 /// `n` log-spaced values from `lo` to `hi` (the stiffness grids' spacing).
 #[pyfunction]
 pub fn log_space<'py>(
@@ -306,6 +309,11 @@ pub fn log_space<'py>(
     }
     if !(hi.is_finite() && hi >= lo) {
         return Err(argument_error("hi", hi, "[lo, inf)"));
+    }
+    // The values are allocated at once: a count far beyond any grid (13 x 13 in --full) is
+    // refused instead of aborting the interpreter on a failed allocation.
+    if !(1..=MAX_LOG_SPACE).contains(&n) {
+        return Err(argument_error("n", n, &format!("[1, {MAX_LOG_SPACE}]")));
     }
     Ok(numpy::IntoPyArray::into_pyarray(
         analyses::log_space(lo, hi, n),

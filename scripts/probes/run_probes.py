@@ -407,6 +407,9 @@ def main() -> int:
     ap.add_argument("-v", "--verbose", action="store_true")
     args = ap.parse_args()
     args.bin = str(Path(args.bin).resolve())
+    if os.sep in args.python:
+        # Absolute (the probes run in a scratch folder), without resolving a venv's symlink.
+        args.python = str(Path(args.python).absolute())
     probes = tomllib.loads(Path(args.probes).read_text())["probe"]
     if args.only:
         want = set(args.only.split(","))
