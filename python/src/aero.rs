@@ -416,8 +416,17 @@ impl TurbineData {
             ))
         };
         let s = floats(&self.scalars);
-        let [hub_radius_m, tip_radius_m, hub_height_m, overhang_m, tilt_rad, cone_rad, rho_kg_m3, rotor_speed_rpm, pitch_rad] =
-            s[..]
+        let [
+            hub_radius_m,
+            tip_radius_m,
+            hub_height_m,
+            overhang_m,
+            tilt_rad,
+            cone_rad,
+            rho_kg_m3,
+            rotor_speed_rpm,
+            pitch_rad,
+        ] = s[..]
         else {
             return Err(bad("9 scalars expected"));
         };
@@ -442,7 +451,12 @@ impl TurbineData {
             .polars
             .into_iter()
             .map(|p| {
-                windtrain::aero::Polar::new(p.name, floats(&p.alpha_rad), floats(&p.cl), floats(&p.cd))
+                windtrain::aero::Polar::new(
+                    p.name,
+                    floats(&p.alpha_rad),
+                    floats(&p.cl),
+                    floats(&p.cd),
+                )
             })
             .collect::<Result<Vec<_>, _>>()?;
         let t = Turbine {

@@ -96,9 +96,8 @@ pub fn check_file(path: &Path, what: &str, overwrite: bool) -> PyResult<()> {
     }
     m.files.retain(|f| f != &name);
     let text = serde_json::to_string_pretty(&m).map_err(|e| config_error(None, e.to_string()))?;
-    windtrain::core::fsio::write_atomic(&record, text.as_bytes()).map_err(|e| {
-        pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", record.display()))
-    })
+    windtrain::core::fsio::write_atomic(&record, text.as_bytes())
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", record.display())))
 }
 
 /// Whether process `pid` exists (Linux `/proc`; elsewhere assumed alive, as the core assumes).

@@ -268,7 +268,9 @@ pub fn sweep<'py>(
             let scen = serde_json::to_value(&s).map_err(|e| config_error(None, e.to_string()))?;
             let what = match &given_aero {
                 None => scen,
-                Some(a) => serde_json::json!({"scenario": scen, "aero": crate::outdir::hash_of(a)?}),
+                Some(a) => {
+                    serde_json::json!({"scenario": scen, "aero": crate::outdir::hash_of(a)?})
+                }
             };
             Some(crate::outdir::open(dir, "sweep", &what, overwrite)?)
         }
