@@ -444,12 +444,14 @@ impl PyBtsField {
         )
     }
 
-    /// Pickles as the `.bts` bytes (re-encoding the stored int16 levels exactly).
+    /// Pickles as the `.bts` bytes (header, grid, tower points, description) followed by the
+    /// velocities as float32 bits, so the round trip is exact (re-encoding the decoded values as
+    /// int16 levels alone changed up to 2e-6 m/s).
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
         let f = &slf.get().inner;
-        let bytes = windtrain::wind::io::bts::encode_bts_with_tower(
+        let bts = windtrain::wind::io::bts::encode_bts_with_tower(
             &f.grid,
             &f.data,
             &f.tower,
@@ -458,20 +460,53 @@ impl PyBtsField {
             f.file_id == 8,
             &f.description,
         );
+        let mut st = Vec::with_capacity(12 + bts.len() + 4 * (f.data.len() + f.tower.len()));
+        st.extend_from_slice(BTS_STATE_MAGIC);
+        st.extend_from_slice(&(bts.len() as u64).to_le_bytes());
+        st.extend_from_slice(&bts);
+        for x in f.data.iter().chain(&f.tower) {
+            st.extend_from_slice(&x.to_le_bytes());
+        }
         Ok((
             slf.get_type().getattr("_from_state")?,
-            (pyo3::types::PyBytes::new(slf.py(), &bytes),),
+            (pyo3::types::PyBytes::new(slf.py(), &st),),
         ))
     }
 
-    /// Rebuild from pickle state (`.bts` bytes).
+    /// Rebuild from pickle state (`.bts` bytes, optionally followed by the exact velocities).
     #[staticmethod]
     fn _from_state(state: &[u8]) -> PyResult<Self> {
-        Ok(PyBtsField {
-            inner: windtrain::wind::io::read_bts_bytes(state, "pickle").py_err()?,
-        })
+        let bad = |m: &str| config_error(None, format!("pickle state of a BtsField: {m}"));
+        let Some(rest) = state.strip_prefix(BTS_STATE_MAGIC) else {
+            // An older pickle: the .bts bytes alone.
+            return Ok(PyBtsField {
+                inner: windtrain::wind::io::read_bts_bytes(state, "pickle").py_err()?,
+            });
+        };
+        let (len, rest) = rest.split_at_checked(8).ok_or_else(|| bad("truncated"))?;
+        let n = u64::from_le_bytes(len.try_into().map_err(|_| bad("truncated"))?);
+        let n = usize::try_from(n).map_err(|_| bad("length"))?;
+        let (bts, exact) = rest.split_at_checked(n).ok_or_else(|| bad("truncated"))?;
+        let mut inner = windtrain::wind::io::read_bts_bytes(bts, "pickle").py_err()?;
+        if exact.len() != 4 * (inner.data.len() + inner.tower.len()) {
+            return Err(bad("velocity block does not fit the header"));
+        }
+        let values: Vec<f32> = exact
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect();
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(bad("non-finite velocity"));
+        }
+        let (data, tower) = values.split_at(inner.data.len());
+        inner.data = data.to_vec();
+        inner.tower = tower.to_vec();
+        Ok(PyBtsField { inner })
     }
 }
+
+/// Marks a `BtsField` pickle state that carries the exact velocities after the `.bts` bytes.
+const BTS_STATE_MAGIC: &[u8; 4] = b"WTB1";
 
 /// Read a TurbSim `.bts` file (any TurbSim or openfast-io writer).
 #[pyfunction]

@@ -294,3 +294,17 @@ def test_a_folder_locked_by_a_live_run_is_refused(runs, tmp_path):
         a.write(out)
     with pytest.raises(ValueError, match="being written by another windtrain run"):
         _short_field().write_bts(out / "w.bts")
+
+
+def test_a_pickled_bts_field_is_exact(tmp_path):
+    # The review's PW29: re-encoding the decoded float32 values as int16 levels changed a third
+    # of them (by up to 2e-6 m/s); the pickle now carries the values themselves.
+    p = tmp_path / "w.bts"
+    _short_field().write_bts(p)
+    b = windtrain.read_bts(p)
+    back = pickle.loads(pickle.dumps(b))
+    np.testing.assert_array_equal(back.u, b.u)
+    assert repr(back) == repr(b)
+    state = b.__reduce__()[1][0]
+    with pytest.raises(windtrain.ConfigError, match="does not fit the header"):
+        windtrain.BtsField._from_state(state[:-4])
