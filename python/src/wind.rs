@@ -195,8 +195,17 @@ impl PyWindField {
 
     /// Write a TurbSim `.bts` (ID 8 if `periodic`, else 7): totals = turbulence + shear, like
     /// TurbSim (the tower shadow is applied by the aerodynamics, not stored).
-    #[pyo3(signature = (path, *, periodic = true))]
-    fn write_bts(&self, py: Python<'_>, path: std::path::PathBuf, periodic: bool) -> PyResult<()> {
+    /// A file that a recorded result in the folder lists (a run's `wind.bts`) is replaced only
+    /// with `overwrite=True`.
+    #[pyo3(signature = (path, *, periodic = true, overwrite = false))]
+    fn write_bts(
+        &self,
+        py: Python<'_>,
+        path: std::path::PathBuf,
+        periodic: bool,
+        overwrite: bool,
+    ) -> PyResult<()> {
+        crate::outdir::check_file(&path, "wind field", overwrite)?;
         let f = &self.inner;
         py.detach(|| windtrain::wind::write_bts(f, &path, periodic))
             .py_err()
@@ -205,23 +214,34 @@ impl PyWindField {
     /// Write the field in the format the path's extension names: `.bts` (TurbSim, periodic),
     /// `.npz` (numpy), `.nc` (netCDF with CF names and units, through xarray), or a name without
     /// extension (a HAWC2 folder of u.bin, v.bin, w.bin). Any other extension is a ValueError.
-    /// Returns the format's name (`"bts"`, `"npz"`, `"netcdf"`, `"hawc2"`).
-    fn write(slf: &Bound<'_, Self>, path: std::path::PathBuf) -> PyResult<String> {
+    /// Returns the format's name (`"bts"`, `"npz"`, `"netcdf"`, `"hawc2"`). The HAWC2 folder
+    /// records a `wind` result of the field's configuration (a folder holding another kind of
+    /// result or another field's is refused unless `overwrite`); a single file that a recorded
+    /// result in its folder lists is replaced only with `overwrite=True`.
+    #[pyo3(signature = (path, *, overwrite = false))]
+    fn write(slf: &Bound<'_, Self>, path: std::path::PathBuf, overwrite: bool) -> PyResult<String> {
         let py = slf.py();
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
             .map(str::to_ascii_lowercase);
         let f = &slf.get().inner;
+        if ext.is_none() {
+            let dir = crate::outdir::open(&path, "wind", f.config(), overwrite)?;
+            py.detach(|| windtrain::wind::write_hawc2(f, &path))
+                .py_err()?;
+            crate::outdir::finish(dir, &["u.bin", "v.bin", "w.bin", "windtrain.hawc"])?;
+            return Ok("hawc2".into());
+        }
+        if matches!(ext.as_deref(), Some("bts" | "npz" | "nc")) {
+            crate::outdir::check_file(&path, "wind field", overwrite)?;
+        }
         match ext.as_deref() {
             Some("bts") => py
                 .detach(|| windtrain::wind::write_bts(f, &path, true))
                 .py_err()?,
             Some("npz") => py
                 .detach(|| windtrain::wind::write_npz(f, &path))
-                .py_err()?,
-            None => py
-                .detach(|| windtrain::wind::write_hawc2(f, &path))
                 .py_err()?,
             Some("nc") => {
                 py.import("windtrain._xarray")?
@@ -234,11 +254,10 @@ impl PyWindField {
                     format!("path: unknown extension `.{other}`; write knows {WRITE_FORMATS}"),
                 ));
             }
+            // Handled above (a HAWC2 folder).
+            None => {}
         }
-        Ok(match ext.as_deref() {
-            None => "hawc2".into(),
-            Some(e) => e.to_string(),
-        })
+        Ok(ext.unwrap_or_else(|| "hawc2".into()))
     }
 
     fn __repr__(&self) -> String {
@@ -425,12 +444,14 @@ impl PyBtsField {
         )
     }
 
-    /// Pickles as the `.bts` bytes (re-encoding the stored int16 levels exactly).
+    /// Pickles as the `.bts` bytes (header, grid, tower points, description) followed by the
+    /// velocities as float32 bits, so the round trip is exact (re-encoding the decoded values as
+    /// int16 levels alone changed up to 2e-6 m/s).
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, pyo3::types::PyBytes>,))> {
         let f = &slf.get().inner;
-        let bytes = windtrain::wind::io::bts::encode_bts_with_tower(
+        let bts = windtrain::wind::io::bts::encode_bts_with_tower(
             &f.grid,
             &f.data,
             &f.tower,
@@ -439,20 +460,53 @@ impl PyBtsField {
             f.file_id == 8,
             &f.description,
         );
+        let mut st = Vec::with_capacity(12 + bts.len() + 4 * (f.data.len() + f.tower.len()));
+        st.extend_from_slice(BTS_STATE_MAGIC);
+        st.extend_from_slice(&(bts.len() as u64).to_le_bytes());
+        st.extend_from_slice(&bts);
+        for x in f.data.iter().chain(&f.tower) {
+            st.extend_from_slice(&x.to_le_bytes());
+        }
         Ok((
             slf.get_type().getattr("_from_state")?,
-            (pyo3::types::PyBytes::new(slf.py(), &bytes),),
+            (pyo3::types::PyBytes::new(slf.py(), &st),),
         ))
     }
 
-    /// Rebuild from pickle state (`.bts` bytes).
+    /// Rebuild from pickle state (`.bts` bytes, optionally followed by the exact velocities).
     #[staticmethod]
     fn _from_state(state: &[u8]) -> PyResult<Self> {
-        Ok(PyBtsField {
-            inner: windtrain::wind::io::read_bts_bytes(state, "pickle").py_err()?,
-        })
+        let bad = |m: &str| config_error(None, format!("pickle state of a BtsField: {m}"));
+        let Some(rest) = state.strip_prefix(BTS_STATE_MAGIC) else {
+            // An older pickle: the .bts bytes alone.
+            return Ok(PyBtsField {
+                inner: windtrain::wind::io::read_bts_bytes(state, "pickle").py_err()?,
+            });
+        };
+        let (len, rest) = rest.split_at_checked(8).ok_or_else(|| bad("truncated"))?;
+        let n = u64::from_le_bytes(len.try_into().map_err(|_| bad("truncated"))?);
+        let n = usize::try_from(n).map_err(|_| bad("length"))?;
+        let (bts, exact) = rest.split_at_checked(n).ok_or_else(|| bad("truncated"))?;
+        let mut inner = windtrain::wind::io::read_bts_bytes(bts, "pickle").py_err()?;
+        if exact.len() != 4 * (inner.data.len() + inner.tower.len()) {
+            return Err(bad("velocity block does not fit the header"));
+        }
+        let values: Vec<f32> = exact
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect();
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(bad("non-finite velocity"));
+        }
+        let (data, tower) = values.split_at(inner.data.len());
+        inner.data = data.to_vec();
+        inner.tower = tower.to_vec();
+        Ok(PyBtsField { inner })
     }
 }
+
+/// Marks a `BtsField` pickle state that carries the exact velocities after the `.bts` bytes.
+const BTS_STATE_MAGIC: &[u8; 4] = b"WTB1";
 
 /// Read a TurbSim `.bts` file (any TurbSim or openfast-io writer).
 #[pyfunction]
@@ -481,6 +535,15 @@ fn query<'py>(
         Ok(a.as_array().iter().copied().collect())
     };
     let (ys, zs, ts) = (flat(0)?, flat(1)?, flat(2)?);
+    // A NaN coordinate would be clamped to a grid corner and return a plausible velocity.
+    for (name, v) in [("y_m", &ys), ("z_m", &zs), ("t_s", &ts)] {
+        if let Some((k, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(config_error(
+                Some(name),
+                format!("{name} = {x} at point {k} is not a finite number"),
+            ));
+        }
+    }
     let out: Vec<f64> = py.detach(|| {
         ys.iter()
             .zip(&zs)
