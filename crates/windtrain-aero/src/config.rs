@@ -118,6 +118,13 @@ impl Default for TurbineConfig {
 }
 
 impl Validate for TurbineConfig {
+    fn path_fields() -> &'static [windtrain_core::config::PathField] {
+        &[windtrain_core::config::PathField {
+            path: "kind",
+            keywords: &["paper", "nrel5mw"],
+        }]
+    }
+
     fn validate(&self) -> Result<(), ConfigError> {
         if self.kind.trim().is_empty() {
             return Err(ConfigError::out_of_range(
@@ -268,6 +275,13 @@ impl Default for AeroRunConfig {
 }
 
 impl Validate for AeroRunConfig {
+    fn path_fields() -> &'static [windtrain_core::config::PathField] {
+        &[windtrain_core::config::PathField {
+            path: "control.discon",
+            keywords: &["nrel5mw"],
+        }]
+    }
+
     // the yaw bound 0.7854 rad is 45 deg rounded up on purpose (so 45 deg passes), written as a
     // literal so that the Python config docs generator reads the range; not an approximate pi/4
     #[allow(clippy::approx_constant)]

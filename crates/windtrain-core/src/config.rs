@@ -9,6 +9,13 @@
 //!
 //! Tagged enums in configurations use the tag key `kind`; when a file gives a different `kind`
 //! than the default, the default's object is replaced rather than merged.
+//!
+//! A relative path in a file (a turbine file, a `DISCON.IN`, a campaign's base scenario: the
+//! fields [`Validate::path_fields`] lists) names a file next to that file, not in the working
+//! directory: it is made absolute against the file's folder as the file is read, so a scenario
+//! runs the same from any directory and the scenario a run folder records is self-contained. A
+//! path given by `--set` or a Python dict is relative to the working directory, as command-line
+//! paths are.
 
 use std::path::Path;
 
@@ -43,6 +50,46 @@ impl ConfigFormat {
             }),
         }
     }
+}
+
+/// A path-valued configuration field.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PathField {
+    /// Dotted path of the field, e.g. `turbine.kind`.
+    pub path: &'static str,
+    /// Values of the field that name a built-in item and are not paths, e.g. `"nrel5mw"`.
+    pub keywords: &'static [&'static str],
+}
+
+/// Make every relative path of `fields` in `tree` (a file's own tree, before merging) absolute
+/// against `dir`, the folder of the file it was read from. Values that are keywords, empty, or
+/// not strings are left for validation to judge.
+pub fn resolve_paths(tree: &mut Value, fields: &[PathField], dir: &Path) {
+    for f in fields {
+        let pointer = format!("/{}", f.path.replace('.', "/"));
+        let Some(node) = tree.pointer_mut(&pointer) else {
+            continue;
+        };
+        if let Value::String(s) = node {
+            let p = Path::new(s.as_str());
+            if s.trim().is_empty() || f.keywords.contains(&s.as_str()) || !p.is_relative() {
+                continue;
+            }
+            *s = dir.join(p).display().to_string();
+        }
+    }
+}
+
+/// The absolute folder of `file`, without `.` or `..` components (canonical when it exists;
+/// otherwise the working directory joined when `file` is relative).
+pub fn file_dir(file: &Path) -> std::path::PathBuf {
+    let dir = match file.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    std::fs::canonicalize(dir)
+        .or_else(|_| std::path::absolute(dir))
+        .unwrap_or_else(|_| dir.to_path_buf())
 }
 
 /// Parse configuration text into a JSON value tree.
@@ -258,8 +305,9 @@ fn from_value<T: DeserializeOwned>(value: Value, source_name: &str) -> Result<T,
     })
 }
 
-/// Load a configuration: `T::default()`, merged with `file` if given, then each override in turn,
-/// then validated.
+/// Load a configuration: `T::default()`, merged with `file` if given (its relative
+/// [`Validate::path_fields`] made absolute against its folder), then each override in turn, then
+/// validated.
 pub fn load<T>(file: Option<&Path>, overrides: &[String]) -> Result<T, ConfigError>
 where
     T: Serialize + DeserializeOwned + Default + Validate,
@@ -290,7 +338,8 @@ where
             message: e.to_string(),
         })?;
         let name = path.display().to_string();
-        let over = parse_text(&text, ConfigFormat::from_path(path)?, &name)?;
+        let mut over = parse_text(&text, ConfigFormat::from_path(path)?, &name)?;
+        resolve_paths(&mut over, T::path_fields(), &file_dir(path));
         // Deserialise the file alone too, so that a misspelt key is reported even where the
         // merge would not reveal it; then merge onto the defaults.
         merge(&mut tree, over);

@@ -107,6 +107,15 @@ impl ConfigError {
 pub trait Validate {
     /// Check every field; the first problem found is returned with the field's path.
     fn validate(&self) -> Result<(), ConfigError>;
+
+    /// The configuration's path-valued fields: a relative path read from a file is resolved
+    /// against that file's folder (see [`crate::config::load`]). Default: none.
+    fn path_fields() -> &'static [crate::config::PathField]
+    where
+        Self: Sized,
+    {
+        &[]
+    }
 }
 
 /// `value` must be finite and strictly positive.

@@ -281,6 +281,19 @@ pub struct Scenario {
 }
 
 impl Validate for Scenario {
+    fn path_fields() -> &'static [windtrain_core::config::PathField] {
+        &[
+            windtrain_core::config::PathField {
+                path: "turbine.kind",
+                keywords: &["paper", "nrel5mw"],
+            },
+            windtrain_core::config::PathField {
+                path: "aero.control.discon",
+                keywords: &["nrel5mw"],
+            },
+        ]
+    }
+
     fn validate(&self) -> Result<(), ConfigError> {
         self.simulation
             .validate()

@@ -65,6 +65,13 @@ impl Default for ControlConfig {
 }
 
 impl Validate for ControlConfig {
+    fn path_fields() -> &'static [windtrain_core::config::PathField] {
+        &[windtrain_core::config::PathField {
+            path: "discon",
+            keywords: &["nrel5mw"],
+        }]
+    }
+
     fn validate(&self) -> Result<(), ConfigError> {
         if let Some(w) = self.initial_rotor_speed_rpm {
             in_range("control.initial_rotor_speed_rpm", w, 1e-3, 100.0, "rpm")?;

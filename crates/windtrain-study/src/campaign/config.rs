@@ -179,6 +179,24 @@ impl Default for CampaignConfig {
 }
 
 impl Validate for CampaignConfig {
+    fn path_fields() -> &'static [windtrain_core::config::PathField] {
+        // `base` as a path, and the paths inside an embedded `[base]` scenario.
+        &[
+            windtrain_core::config::PathField {
+                path: "base",
+                keywords: &[],
+            },
+            windtrain_core::config::PathField {
+                path: "base.turbine.kind",
+                keywords: &["paper", "nrel5mw"],
+            },
+            windtrain_core::config::PathField {
+                path: "base.aero.control.discon",
+                keywords: &["nrel5mw"],
+            },
+        ]
+    }
+
     fn validate(&self) -> Result<(), ConfigError> {
         in_range_usize("seeds_per_bin", self.seeds_per_bin, 1, 1000)?;
         in_range("duration_s", self.duration_s, 1.0, 1e6, "s")?;
