@@ -578,9 +578,9 @@ fn simulate_prescribed(
             r.store(k, &state.sols);
         }
         progress.advance(1);
-        if k % 256 == 0 {
-            progress.check()?;
-        }
+        // Every step: a step is at most a few ms (all blade elements of the largest deck), and
+        // the check is one relaxed atomic load.
+        progress.check()?;
     }
     ts.elements = rec;
     Ok(ts)
@@ -717,9 +717,9 @@ fn simulate_controlled(
         }
         pitch = pitch_next;
         progress.advance(1);
-        if k % 256 == 0 {
-            progress.check()?;
-        }
+        // Every step: a step is at most a few ms (all blade elements of the largest deck), and
+        // the check is one relaxed atomic load.
+        progress.check()?;
     }
     ts.elements = rec;
     Ok(ts)

@@ -13,6 +13,7 @@ use std::sync::Arc;
 use num_complex::Complex64;
 use realfft::{RealFftPlanner, RealToComplex};
 use rustfft::{Fft, FftPlanner};
+use windtrain_core::{Cancelled, Progress};
 
 /// Eigenvalues below this (the mean eigenvalue is the zero-lag coherence, 1) are treated as a
 /// failed embedding; between it and 0 they are round-off and clipped.
@@ -61,14 +62,27 @@ impl Embedding {
 
     /// In-place forward 2-D DFT of a row-major my x mz array (z fastest).
     pub fn fft2(&self, data: &mut [Complex64]) {
+        // A fresh Progress is never cancelled.
+        let _ = self.fft2_checked(data, &Progress::new());
+    }
+
+    /// [`Embedding::fft2`], checking `progress` for cancellation after every row and column
+    /// transform (a 2048 x 2048 torus, the largest grid's, takes ~0.2 s in all).
+    pub fn fft2_checked(
+        &self,
+        data: &mut [Complex64],
+        progress: &Progress,
+    ) -> Result<(), Cancelled> {
         let (my, mz) = (self.my, self.mz);
         let mut scratch = vec![Complex64::new(0.0, 0.0); self.fz.get_inplace_scratch_len()];
         for row in data.chunks_exact_mut(mz) {
+            progress.check()?;
             self.fz.process_with_scratch(row, &mut scratch);
         }
         let mut col = vec![Complex64::new(0.0, 0.0); my];
         let mut scratch = vec![Complex64::new(0.0, 0.0); self.fy.get_inplace_scratch_len()];
         for j in 0..mz {
+            progress.check()?;
             for i in 0..my {
                 col[i] = data[i * mz + j];
             }
@@ -77,6 +91,7 @@ impl Embedding {
                 data[i * mz + j] = col[i];
             }
         }
+        Ok(())
     }
 
     /// Eigenvalues of the embedded circulant for lag function `gamma(dy_index, dz_index)` (lags in
@@ -86,10 +101,23 @@ impl Embedding {
     /// evaluated once per distinct folded lag, the z transform is a real FFT (mz/2 + 1 outputs),
     /// the y transform runs on those columns only, and the rest follows by symmetry.
     pub fn eigenvalues(&self, gamma: impl Fn(usize, usize) -> f64) -> Vec<f64> {
+        // A fresh Progress is never cancelled.
+        self.eigenvalues_checked(gamma, &Progress::new())
+            .unwrap_or_default()
+    }
+
+    /// [`Embedding::eigenvalues`], checking `progress` for cancellation once per torus row or
+    /// column.
+    pub fn eigenvalues_checked(
+        &self,
+        gamma: impl Fn(usize, usize) -> f64,
+        progress: &Progress,
+    ) -> Result<Vec<f64>, Cancelled> {
         let (my, mz) = (self.my, self.mz);
         let (hy, hz) = (my / 2 + 1, mz / 2 + 1);
         let mut lag = vec![0.0; hy * hz];
         for a in 0..hy {
+            progress.check()?;
             for b in 0..hz {
                 lag[a * hz + b] = gamma(a, b);
             }
@@ -99,6 +127,7 @@ impl Embedding {
         let mut input = vec![0.0; mz];
         let mut scratch = self.rz.make_scratch_vec();
         for a in 0..hy {
+            progress.check()?;
             for (b, v) in input.iter_mut().enumerate() {
                 *v = lag[a * hz + b.min(mz - b)];
             }
@@ -114,6 +143,7 @@ impl Embedding {
         let mut col = vec![Complex64::new(0.0, 0.0); my];
         let mut scratch = vec![Complex64::new(0.0, 0.0); self.fy.get_inplace_scratch_len()];
         for q in 0..hz {
+            progress.check()?;
             for (a, c) in col.iter_mut().enumerate() {
                 *c = rows[a.min(my - a) * hz + q];
             }
@@ -125,7 +155,7 @@ impl Embedding {
                 }
             }
         }
-        lam
+        Ok(lam)
     }
 }
 

@@ -6,12 +6,25 @@
 //! frequencies never run through subnormal arithmetic.
 
 use num_complex::Complex64;
+use windtrain_core::{Cancelled, Progress};
 
 /// Lower Cholesky factor of the symmetric n x n row-major matrix `a` (only the lower triangle is
 /// read). Returns `None` if a pivot is not positive (the matrix is not positive definite).
 pub fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
+    // A fresh Progress is never cancelled.
+    cholesky_checked(a, n, &Progress::new()).ok().flatten()
+}
+
+/// [`cholesky`], checking `progress` for cancellation before every column (a column of the
+/// largest factor the memory bound allows, n ~ 10^4, is ~n^2/4 multiply-adds, a few ms).
+pub fn cholesky_checked(
+    a: &[f64],
+    n: usize,
+    progress: &Progress,
+) -> Result<Option<Vec<f64>>, Cancelled> {
     let mut l = vec![0.0; n * n];
     for j in 0..n {
+        progress.check()?;
         for i in j..n {
             let (ri, rj) = (&l[i * n..i * n + j], &l[j * n..j * n + j]);
             let mut s = a[i * n + j];
@@ -20,7 +33,7 @@ pub fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
             }
             if i == j {
                 if s.is_nan() || s <= 0.0 || !s.is_finite() {
-                    return None;
+                    return Ok(None);
                 }
                 l[j * n + j] = s.sqrt();
             } else {
@@ -30,30 +43,57 @@ pub fn cholesky(a: &[f64], n: usize) -> Option<Vec<f64>> {
             }
         }
     }
-    Some(l)
+    Ok(Some(l))
 }
 
 /// Cholesky with diagonal jitter as a repair: tries `a`, then `a + eps I` for eps = 1e-12 .. 1e-6.
 /// Returns the factor and the jitter used (0 if none).
 pub fn cholesky_repaired(a: &[f64], n: usize) -> Option<(Vec<f64>, f64)> {
-    if let Some(l) = cholesky(a, n) {
-        return Some((l, 0.0));
+    // A fresh Progress is never cancelled.
+    cholesky_repaired_checked(a, n, &Progress::new())
+        .ok()
+        .flatten()
+}
+
+/// [`cholesky_repaired`], checking `progress` for cancellation in every factorisation.
+pub fn cholesky_repaired_checked(
+    a: &[f64],
+    n: usize,
+    progress: &Progress,
+) -> Result<Option<(Vec<f64>, f64)>, Cancelled> {
+    if let Some(l) = cholesky_checked(a, n, progress)? {
+        return Ok(Some((l, 0.0)));
     }
     let mut b = a.to_vec();
     for e in [1e-12, 1e-10, 1e-8, 1e-6] {
         for i in 0..n {
             b[i * n + i] = a[i * n + i] + e;
         }
-        if let Some(l) = cholesky(&b, n) {
-            return Some((l, e));
+        if let Some(l) = cholesky_checked(&b, n, progress)? {
+            return Ok(Some((l, e)));
         }
     }
-    None
+    Ok(None)
 }
 
 /// out = L x for lower-triangular row-major `l` (n x n) and complex `x`.
 pub fn lower_mul(l: &[f64], n: usize, x: &[Complex64], out: &mut [Complex64]) {
+    // A fresh Progress is never cancelled.
+    let _ = lower_mul_checked(l, n, x, out, &Progress::new());
+}
+
+/// [`lower_mul`], checking `progress` for cancellation every 64 rows.
+pub fn lower_mul_checked(
+    l: &[f64],
+    n: usize,
+    x: &[Complex64],
+    out: &mut [Complex64],
+    progress: &Progress,
+) -> Result<(), Cancelled> {
     for i in 0..n {
+        if i % 64 == 0 {
+            progress.check()?;
+        }
         let row = &l[i * n..i * n + i + 1];
         let mut s = Complex64::new(0.0, 0.0);
         for (a, b) in row.iter().zip(&x[..=i]) {
@@ -61,11 +101,26 @@ pub fn lower_mul(l: &[f64], n: usize, x: &[Complex64], out: &mut [Complex64]) {
         }
         out[i] = s;
     }
+    Ok(())
 }
 
 /// Solve M c = r in place (`r` becomes c) for lower-triangular row-major `m` (n x n).
 pub fn lower_solve(m: &[f64], n: usize, r: &mut [f64]) {
+    // A fresh Progress is never cancelled.
+    let _ = lower_solve_checked(m, n, r, &Progress::new());
+}
+
+/// [`lower_solve`], checking `progress` for cancellation every 64 rows.
+pub fn lower_solve_checked(
+    m: &[f64],
+    n: usize,
+    r: &mut [f64],
+    progress: &Progress,
+) -> Result<(), Cancelled> {
     for i in 0..n {
+        if i % 64 == 0 {
+            progress.check()?;
+        }
         let mut s = r[i];
         for k in 0..i {
             s -= m[i * n + k] * r[k];
@@ -73,6 +128,7 @@ pub fn lower_solve(m: &[f64], n: usize, r: &mut [f64]) {
         let d = m[i * n + i];
         r[i] = if d != 0.0 { s / d } else { 0.0 };
     }
+    Ok(())
 }
 
 /// Y = A X B^T for lower-triangular `a` (p x p), `b` (q x q) and complex `x` (p x q, row-major).

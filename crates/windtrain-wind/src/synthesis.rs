@@ -23,14 +23,14 @@ use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rayon::prelude::*;
 use realfft::RealFftPlanner;
-use windtrain_core::{Progress, Validate};
+use windtrain_core::{Cancelled, Progress, Validate};
 
 use crate::circulant::{Embedding, NEGATIVE_TOLERANCE, min_eigenvalue};
 use crate::coherence::Coherence;
 use crate::config::{CoherenceModel, FactorisationPath, WindConfig};
 use crate::error::WindError;
 use crate::field::{Grid, SynthesisPath, SynthesisReport, WindField};
-use crate::linalg::{cholesky_repaired, lower_mul, lower_solve};
+use crate::linalg::{cholesky_repaired_checked, lower_mul_checked, lower_solve_checked};
 use crate::spectrum::Spectra;
 
 /// The factorisation path that runs (the earlier name of [`SynthesisPath`]).
@@ -183,8 +183,15 @@ impl Setup {
         }
     }
 
-    /// Fill `out` (3 n: u, v, w) with the Fourier coefficients of line `k`.
-    fn line(&self, k: usize, out: &mut [Complex32]) -> Result<FreqInfo, WindError> {
+    /// Fill `out` (3 n: u, v, w) with the Fourier coefficients of line `k`; the dense and
+    /// circulant paths check `progress` for cancellation inside the line (a dense line at the
+    /// memory bound is minutes of work).
+    fn line(
+        &self,
+        k: usize,
+        out: &mut [Complex32],
+        progress: &Progress,
+    ) -> Result<FreqInfo, WindError> {
         let f = k as f64 * self.df;
         let n = self.ny * self.nz;
         // Amplitudes per height: sqrt(S df / 2); uw coherency r per height.
@@ -233,7 +240,8 @@ impl Setup {
                     phases(&mut rng, n),
                     phases(&mut rng, n),
                 );
-                self.kronecker(f, &r, &xa, &xv, &xb, &mut info)?
+                progress.check()?;
+                self.kronecker(f, &r, &xa, &xv, &xb, &mut info, progress)?
             }
             SynthesisPath::Dense => {
                 let (xa, xv, xb) = (
@@ -241,20 +249,22 @@ impl Setup {
                     phases(&mut rng, na),
                     phases(&mut rng, na),
                 );
-                self.dense(f, &r_all, &xa, &xv, &xb, &mut info)?
+                self.dense(f, &r_all, &xa, &xv, &xb, &mut info, progress)?
             }
-            SynthesisPath::Circulant => match self.circulant(f, &r, &mut rng, &mut info) {
-                Some(x) => x,
-                None => {
-                    info.fallback = true;
-                    let (xa, xv, xb) = (
-                        phases(&mut rng, n),
-                        phases(&mut rng, n),
-                        phases(&mut rng, n),
-                    );
-                    self.dense(f, &r_all, &xa, &xv, &xb, &mut info)?
+            SynthesisPath::Circulant => {
+                match self.circulant(f, &r, &mut rng, &mut info, progress)? {
+                    Some(x) => x,
+                    None => {
+                        info.fallback = true;
+                        let (xa, xv, xb) = (
+                            phases(&mut rng, n),
+                            phases(&mut rng, n),
+                            phases(&mut rng, n),
+                        );
+                        self.dense(f, &r_all, &xa, &xv, &xb, &mut info, progress)?
+                    }
                 }
-            },
+            }
         };
         for (c, x) in [xu, xv, xw].iter().enumerate() {
             for p in 0..na {
@@ -286,13 +296,17 @@ impl Setup {
         xv: &[Complex64],
         xb: &[Complex64],
         info: &mut FreqInfo,
+        progress: &Progress,
     ) -> Result<[Vec<Complex64>; 3], WindError> {
         let (ny, nz) = (self.ny, self.nz);
         let n = ny * nz;
         let ry: Vec<f64> = (0..3).map(|c| self.rho(c, f, 0)).collect();
         let rz: Vec<f64> = (0..3).map(|c| self.rho(c, f, 1)).collect();
+        // A check per O(N) pass: ~0.1 s at the largest grid (1024 x 1024), ms at 64 x 64.
         let out0 = ar1_apply(xa, ny, nz, ry[0], rz[0]);
+        progress.check()?;
         let out1 = ar1_apply(xv, ny, nz, ry[1], rz[1]);
+        progress.check()?;
         // uw weights: (My (x) Mz) c = r with My = Ly_u o Ly_w, Mz = Lz_u o Lz_w. For KMS factors
         // M_i0 = q^i, M_ik = q^(i-k) t (k >= 1) with q = rho_u rho_w, t = s_u s_w, whose inverse is
         // the recursion c_0 = r_0, c_i = (r_i - q r_(i-1)) / t. C = My^-1 R Mz^-T with R[iy][iz] = r[iz].
@@ -322,14 +336,16 @@ impl Setup {
             }
         }
         let eta = mix(xa, xb, &cm, info);
+        progress.check()?;
         let out2 = ar1_apply(&eta, ny, nz, ry[2], rz[2]);
         Ok([out0, out1, out2])
     }
 
-    fn dense_factor(&self, c: usize, f: f64) -> Result<Vec<f64>, WindError> {
+    fn dense_factor(&self, c: usize, f: f64, progress: &Progress) -> Result<Vec<f64>, WindError> {
         let n = self.n_points();
         let mut a = vec![0.0; n * n];
         for p in 0..n {
+            progress.check()?;
             let [yp, zp] = self.pos(p);
             for q in 0..=p {
                 let [yq, zq] = self.pos(q);
@@ -339,7 +355,7 @@ impl Setup {
                 a[q * n + p] = g;
             }
         }
-        cholesky_repaired(&a, n).map(|x| x.0).ok_or_else(|| {
+        cholesky_repaired_checked(&a, n, progress)?.map(|x| x.0).ok_or_else(|| {
             WindError::Numerical(format!(
                 "the coherence matrix is not positive definite at {f} Hz even with 1e-6 diagonal \
                  jitter; use a coarser grid or another coherence model"
@@ -356,28 +372,29 @@ impl Setup {
         xv: &[Complex64],
         xb: &[Complex64],
         info: &mut FreqInfo,
+        progress: &Progress,
     ) -> Result<[Vec<Complex64>; 3], WindError> {
         let n = self.n_points();
-        let lu = self.dense_factor(0, f)?;
+        let lu = self.dense_factor(0, f, progress)?;
         let lv = if self.coherence.u_equals_v() {
             lu.clone()
         } else {
-            self.dense_factor(1, f)?
+            self.dense_factor(1, f, progress)?
         };
-        let lw = self.dense_factor(2, f)?;
+        let lw = self.dense_factor(2, f, progress)?;
         let mut out = [
             vec![Complex64::new(0.0, 0.0); n],
             vec![Complex64::new(0.0, 0.0); n],
             vec![Complex64::new(0.0, 0.0); n],
         ];
-        lower_mul(&lu, n, xa, &mut out[0]);
-        lower_mul(&lv, n, xv, &mut out[1]);
+        lower_mul_checked(&lu, n, xa, &mut out[0], progress)?;
+        lower_mul_checked(&lv, n, xv, &mut out[1], progress)?;
         let m: Vec<f64> = lu.iter().zip(&lw).map(|(a, b)| a * b).collect();
         // `r` holds one uw coherency per point (grid then extra points).
         let mut cm: Vec<f64> = r.to_vec();
-        lower_solve(&m, n, &mut cm);
+        lower_solve_checked(&m, n, &mut cm, progress)?;
         let eta = mix(xa, xb, &cm, info);
-        lower_mul(&lw, n, &eta, &mut out[2]);
+        lower_mul_checked(&lw, n, &eta, &mut out[2], progress)?;
         Ok(out)
     }
 
@@ -388,21 +405,30 @@ impl Setup {
         r: &[f64],
         rng: &mut ChaCha8Rng,
         info: &mut FreqInfo,
-    ) -> Option<[Vec<Complex64>; 3]> {
+        progress: &Progress,
+    ) -> Result<Option<[Vec<Complex64>; 3]>, Cancelled> {
         // The smallest torus whose eigenvalues are all non-negative at this frequency.
-        let (level, e, lam) = self.embeddings.iter().enumerate().find_map(|(level, e)| {
+        let mut found = None;
+        for (level, e) in self.embeddings.iter().enumerate() {
             let lam: Vec<Vec<f64>> = (0..3)
                 .map(|c| {
-                    e.eigenvalues(|a, b| {
-                        let (dy, dz) = (a as f64 * self.dy, b as f64 * self.dz);
-                        self.floor(self.coherence.gamma(c, f, dy, dz))
-                    })
+                    e.eigenvalues_checked(
+                        |a, b| {
+                            let (dy, dz) = (a as f64 * self.dy, b as f64 * self.dz);
+                            self.floor(self.coherence.gamma(c, f, dy, dz))
+                        },
+                        progress,
+                    )
                 })
-                .collect();
-            lam.iter()
-                .all(|l| min_eigenvalue(l) >= NEGATIVE_TOLERANCE)
-                .then_some((level, e, lam))
-        })?;
+                .collect::<Result<_, _>>()?;
+            if lam.iter().all(|l| min_eigenvalue(l) >= NEGATIVE_TOLERANCE) {
+                found = Some((level, e, lam));
+                break;
+            }
+        }
+        let Some((level, e, lam)) = found else {
+            return Ok(None);
+        };
         info.padded = level > 0;
         let m = e.len();
         let xa = phases(rng, m);
@@ -423,14 +449,14 @@ impl Setup {
         let mut out: [Vec<Complex64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
         for (ci, x) in [xa, xv, &eta[..]].iter().enumerate() {
             let mut v: Vec<Complex64> = x.iter().zip(&sq[ci]).map(|(a, s)| a * *s).collect();
-            e.fft2(&mut v);
+            e.fft2_checked(&mut v, progress)?;
             let mut o = vec![Complex64::new(0.0, 0.0); ny * nz];
             for iy in 0..ny {
                 o[iy * nz..(iy + 1) * nz].copy_from_slice(&v[iy * e.mz..iy * e.mz + nz]);
             }
             out[ci] = o;
         }
-        Some(out)
+        Ok(Some(out))
     }
 }
 
@@ -516,7 +542,7 @@ pub fn synthesise_line(cfg: &WindConfig, k: usize) -> Result<Vec<Complex32>, Win
     let grid = Grid::from_config(cfg);
     let setup = make_setup(cfg, &grid);
     let mut out = vec![Complex32::new(0.0, 0.0); 3 * setup.n_points()];
-    setup.line(k.max(1), &mut out)?;
+    setup.line(k.max(1), &mut out, &Progress::new())?;
     Ok(out)
 }
 
@@ -583,7 +609,7 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
         .enumerate()
         .map(|(i, out)| {
             progress.check()?;
-            let info = setup.line(i + 1, out)?;
+            let info = setup.line(i + 1, out, progress)?;
             progress.advance(1);
             Ok(info)
         })
@@ -602,6 +628,8 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
         progress.check()?;
         series.par_chunks_mut(nt).enumerate().try_for_each(
             |(p, out)| -> Result<(), WindError> {
+                // One point's series per check (one FFT of nt samples).
+                progress.check()?;
                 let mut input = ifft.make_input_vec();
                 for k in 1..=kmax {
                     let v = spec[(k - 1) * 3 * na + c * na + p];
@@ -619,11 +647,15 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
         data[c * nt * n..(c + 1) * nt * n]
             .par_chunks_mut(n)
             .enumerate()
-            .for_each(|(t, row)| {
+            .try_for_each(|(t, row)| -> Result<(), WindError> {
+                if t % 256 == 0 {
+                    progress.check()?;
+                }
                 for (p, o) in row.iter_mut().enumerate() {
                     *o = series[p * nt + t];
                 }
-            });
+                Ok(())
+            })?;
         for t in 0..nt {
             for j in 0..nx {
                 extra_data[(c * nt + t) * nx + j] = series[(n + j) * nt + t];
