@@ -10,6 +10,9 @@
 //! - takes an advisory lock, `.windtrain-output.lock`, created exclusively and holding the
 //!   process id; a second run into the folder gets [`OutDirError::Locked`]; a lock whose process
 //!   no longer exists (a killed run) is taken over; the lock is removed on drop;
+//! - removes the partial files (`.NAME.partial-PID`, see [`crate::fsio::partial_path`]) that a
+//!   killed earlier run left in the folder or its sub-folders: the lock is held, so no live
+//!   writer owns them;
 //! - on [`OutDir::finish`], records the files written and removes the files an earlier run
 //!   recorded that this run did not write again (stale results), so the folder never mixes runs.
 //!
@@ -164,6 +167,7 @@ impl OutDir {
                 .unwrap_or_default(),
             complete: false,
         };
+        remove_stale_partials(path).map_err(release)?;
         let d = OutDir {
             path: path.to_path_buf(),
             manifest,
@@ -293,6 +297,38 @@ fn read_manifest(folder: &Path) -> Result<Option<Manifest>, OutDirError> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
         Err(e) => Err(io_err(&p, e)),
     }
+}
+
+/// Remove the partial files of processes that no longer exist under `folder` (two levels of
+/// sub-folders: `cases/`, `results/`, ...); a partial file of a live process is kept.
+fn remove_stale_partials(folder: &Path) -> Result<(), OutDirError> {
+    fn walk(dir: &Path, depth: usize) -> Result<(), OutDirError> {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return Ok(());
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            let Ok(t) = e.file_type() else { continue };
+            if t.is_dir() && depth > 0 {
+                walk(&p, depth - 1)?;
+                continue;
+            }
+            let name = e.file_name().to_string_lossy().into_owned();
+            let pid = name
+                .strip_prefix('.')
+                .and_then(|n| n.rsplit_once(".partial-"))
+                .and_then(|(_, pid)| pid.parse::<u32>().ok());
+            if t.is_file()
+                && let Some(pid) = pid
+                && pid != std::process::id()
+                && !process_alive(pid)
+            {
+                std::fs::remove_file(&p).map_err(|e| io_err(&p, e))?;
+            }
+        }
+        Ok(())
+    }
+    walk(folder, 2)
 }
 
 /// Whether process `pid` exists (Linux: `/proc/PID`; elsewhere assumed alive).
