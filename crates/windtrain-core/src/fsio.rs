@@ -2,7 +2,9 @@
 //! it over the final name once everything is written and flushed, so a full disk, an I/O error or
 //! a killed process leaves either the old file, the complete new one, or a temporary file whose
 //! name says it is partial (`.name.partial-PID`), never a truncated file under the final name. A
-//! failed write removes its temporary file.
+//! failed write removes its temporary file, and a write removes the temporary files of the same
+//! target that a killed process left (its PID no longer exists), so a resumed run does not keep
+//! them.
 
 use std::fs::File;
 use std::io::{self, Write};
@@ -16,6 +18,50 @@ pub fn partial_path(path: &Path) -> PathBuf {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "output".into());
     path.with_file_name(format!(".{name}.partial-{}", std::process::id()))
+}
+
+/// Whether process `pid` exists (Linux: `/proc/PID`; elsewhere assumed alive, so nothing of
+/// another process is ever removed there).
+pub fn process_alive(pid: u32) -> bool {
+    let proc = Path::new("/proc");
+    if !proc.is_dir() {
+        return true;
+    }
+    proc.join(pid.to_string()).exists()
+}
+
+/// The process id in a partial file name `.NAME.partial-PID`, if `file_name` is one.
+pub fn partial_pid(file_name: &str) -> Option<u32> {
+    file_name
+        .strip_prefix('.')
+        .and_then(|n| n.rsplit_once(".partial-"))
+        .and_then(|(_, pid)| pid.parse::<u32>().ok())
+}
+
+/// Remove the partial files of `path` (`.NAME.partial-PID`) whose process no longer exists.
+fn remove_dead_partials_of(path: &Path) {
+    let (Some(dir), Some(name)) = (path.parent(), path.file_name()) else {
+        return;
+    };
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    let prefix = format!(".{}.partial-", name.to_string_lossy());
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in entries.flatten() {
+        let n = e.file_name().to_string_lossy().into_owned();
+        if n.starts_with(&prefix)
+            && let Some(pid) = partial_pid(&n)
+            && pid != std::process::id()
+            && !process_alive(pid)
+        {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
 }
 
 /// Write `path` whole: `fill` writes into a buffered temporary file, which is flushed, synced and
@@ -46,6 +92,8 @@ pub fn write_with(
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
+    } else {
+        remove_dead_partials_of(path);
     }
     result
 }
@@ -86,6 +134,27 @@ mod tests {
         let d = std::env::temp_dir().join(format!("windtrain-fsio-{}-{name}", std::process::id()));
         std::fs::create_dir_all(&d).unwrap();
         d
+    }
+
+    #[test]
+    fn a_write_removes_the_partial_files_a_dead_process_left_for_it() {
+        let d = scratch("stale");
+        let p = d.join("report.html");
+        let dead = d.join(".report.html.partial-4294967294");
+        let other = d.join(".other.csv.partial-4294967294");
+        std::fs::write(&dead, "cut").unwrap();
+        std::fs::write(&other, "cut").unwrap();
+        write_atomic(&p, b"whole").unwrap();
+        assert!(
+            !dead.exists(),
+            "the dead writer's partial file of this target is removed"
+        );
+        assert!(
+            other.exists(),
+            "another target's partial file is left to its own writer"
+        );
+        assert_eq!(partial_pid(".a.partial-12"), Some(12));
+        assert_eq!(partial_pid("a.partial-x"), None);
     }
 
     #[test]

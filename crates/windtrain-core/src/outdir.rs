@@ -313,15 +313,11 @@ fn remove_stale_partials(folder: &Path) -> Result<(), OutDirError> {
                 walk(&p, depth - 1)?;
                 continue;
             }
-            let name = e.file_name().to_string_lossy().into_owned();
-            let pid = name
-                .strip_prefix('.')
-                .and_then(|n| n.rsplit_once(".partial-"))
-                .and_then(|(_, pid)| pid.parse::<u32>().ok());
+            let pid = crate::fsio::partial_pid(&e.file_name().to_string_lossy());
             if t.is_file()
                 && let Some(pid) = pid
                 && pid != std::process::id()
-                && !process_alive(pid)
+                && !crate::fsio::process_alive(pid)
             {
                 std::fs::remove_file(&p).map_err(|e| io_err(&p, e))?;
             }
@@ -329,15 +325,6 @@ fn remove_stale_partials(folder: &Path) -> Result<(), OutDirError> {
         Ok(())
     }
     walk(folder, 2)
-}
-
-/// Whether process `pid` exists (Linux: `/proc/PID`; elsewhere assumed alive).
-fn process_alive(pid: u32) -> bool {
-    let proc = Path::new("/proc");
-    if !proc.is_dir() {
-        return true;
-    }
-    proc.join(pid.to_string()).exists()
 }
 
 fn take_lock(folder: &Path, lock: &Path) -> Result<(), OutDirError> {
@@ -355,7 +342,7 @@ fn take_lock(folder: &Path, lock: &Path) -> Result<(), OutDirError> {
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
                 let text = std::fs::read_to_string(lock).unwrap_or_default();
                 match text.trim().parse::<u32>() {
-                    Ok(pid) if process_alive(pid) => {
+                    Ok(pid) if crate::fsio::process_alive(pid) => {
                         return Err(OutDirError::Locked {
                             folder: folder.display().to_string(),
                             pid,
@@ -432,6 +419,20 @@ mod tests {
         // A lock left by a killed process (a pid that cannot exist) is stale.
         std::fs::write(d.join(LOCK), "4294967294").unwrap();
         OutDir::open(&d, "run", "aaaa", false).unwrap();
+    }
+
+    #[test]
+    fn partial_files_of_dead_processes_are_removed_on_open() {
+        let d = scratch("partials");
+        std::fs::create_dir_all(d.join("cases")).unwrap();
+        let dead = d.join("cases/.case-0001.json.partial-4294967294");
+        let live = d.join(format!(".gear.csv.partial-{}", std::process::id()));
+        let user = d.join("notes.partial-1.txt");
+        for p in [&dead, &live, &user] {
+            std::fs::write(p, "x").unwrap();
+        }
+        OutDir::open(&d, "sweep", "aaaa", false).unwrap();
+        assert!(!dead.exists() && live.exists() && user.exists());
     }
 
     #[test]
