@@ -241,7 +241,7 @@ impl Setup {
                     phases(&mut rng, n),
                 );
                 progress.check()?;
-                self.kronecker(f, &r, &xa, &xv, &xb, &mut info, progress)?
+                self.kronecker(f, &r, [&xa, &xv, &xb], &mut info, progress)?
             }
             SynthesisPath::Dense => {
                 let (xa, xv, xb) = (
@@ -249,7 +249,7 @@ impl Setup {
                     phases(&mut rng, na),
                     phases(&mut rng, na),
                 );
-                self.dense(f, &r_all, &xa, &xv, &xb, &mut info, progress)?
+                self.dense(f, &r_all, [&xa, &xv, &xb], &mut info, progress)?
             }
             SynthesisPath::Circulant => {
                 match self.circulant(f, &r, &mut rng, &mut info, progress)? {
@@ -261,7 +261,7 @@ impl Setup {
                             phases(&mut rng, n),
                             phases(&mut rng, n),
                         );
-                        self.dense(f, &r_all, &xa, &xv, &xb, &mut info, progress)?
+                        self.dense(f, &r_all, [&xa, &xv, &xb], &mut info, progress)?
                     }
                 }
             }
@@ -292,9 +292,7 @@ impl Setup {
         &self,
         f: f64,
         r: &[f64],
-        xa: &[Complex64],
-        xv: &[Complex64],
-        xb: &[Complex64],
+        [xa, xv, xb]: [&[Complex64]; 3],
         info: &mut FreqInfo,
         progress: &Progress,
     ) -> Result<[Vec<Complex64>; 3], WindError> {
@@ -368,9 +366,7 @@ impl Setup {
         &self,
         f: f64,
         r: &[f64],
-        xa: &[Complex64],
-        xv: &[Complex64],
-        xb: &[Complex64],
+        [xa, xv, xb]: [&[Complex64]; 3],
         info: &mut FreqInfo,
         progress: &Progress,
     ) -> Result<[Vec<Complex64>; 3], WindError> {
