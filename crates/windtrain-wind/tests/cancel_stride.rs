@@ -154,3 +154,60 @@ fn measure_strides() {
         r.fft_s / 3.0 / 4096.0 * 1e3
     );
 }
+
+/// Manual measurement (`--ignored --nocapture`): the time from a cancel request to the return of
+/// `generate`, the stride now, on the largest lines (requests at several points of the line).
+#[test]
+#[ignore]
+fn measure_cancel_latency() {
+    let big = |n: usize, coherence, spectrum| WindConfig {
+        grid_ny: n,
+        grid_nz: n,
+        duration_s: 0.8,
+        coherence,
+        spectrum,
+        ..WindConfig::default()
+    };
+    let cases = [
+        ("dense 32x32", dense_cfg_n(32)),
+        (
+            "circulant 1024x1024",
+            big(1024, CoherenceModel::Iec, SpectrumModel::Iec),
+        ),
+        (
+            "kronecker 1024x1024",
+            big(1024, CoherenceModel::PaperProduct, SpectrumModel::Paper),
+        ),
+    ];
+    for (label, cfg) in cases {
+        let mut worst: f64 = 0.0;
+        for delay_ms in [150, 400, 900, 1700] {
+            let p = Arc::new(Progress::new());
+            let t_cancel = Arc::new(std::sync::Mutex::new(None));
+            let w = {
+                let (p, t_cancel) = (Arc::clone(&p), Arc::clone(&t_cancel));
+                std::thread::spawn(move || {
+                    std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+                    *t_cancel.lock().unwrap() = Some(std::time::Instant::now());
+                    p.cancel();
+                })
+            };
+            let r = generate(&cfg, &p);
+            let end = std::time::Instant::now();
+            w.join().unwrap();
+            if r.is_err() {
+                let t = t_cancel.lock().unwrap().unwrap();
+                worst = worst.max(end.duration_since(t).as_secs_f64());
+            }
+        }
+        println!("{label}: worst cancel-to-return {:.1} ms", worst * 1e3);
+    }
+}
+
+fn dense_cfg_n(n: usize) -> WindConfig {
+    WindConfig {
+        grid_ny: n,
+        grid_nz: n,
+        ..dense_cfg()
+    }
+}
