@@ -240,6 +240,8 @@ pub fn read_bts(path: &Path) -> Result<BtsField, WindError> {
     read_bts_bytes(&bytes, &path.display().to_string())
 }
 
+/// Smallest grid spacing a `.bts` may declare, m.
+const MIN_SPACING_M: f32 = 1e-3;
 /// Largest grid spacing a `.bts` may declare, m.
 const MAX_SPACING_M: f32 = 1000.0;
 /// Largest time step a `.bts` may declare, s.
@@ -277,14 +279,28 @@ pub fn read_bts_bytes(b: &[u8], name: &str) -> Result<BtsField, WindError> {
             "implausible sizes nz={nz} ny={ny} n_tower={ntwr} nt={nt}"
         )));
     }
+    // The field is interpolated bilinearly over the grid (as InflowWind does), which needs two
+    // rows and two columns; a single one would read as zero wind (found by tests/fuzz_bts.rs).
+    if nz < 2 || ny < 2 {
+        return Err(bad(format!(
+            "grid of {ny} x {nz} points (ny x nz): a full field needs at least 2 x 2"
+        )));
+    }
     let (nz, ny, ntwr, nt) = (nz as usize, ny as usize, ntwr as usize, nt as usize);
     let h: Vec<f32> = (0..12).map(|i| f32_at(18 + 4 * i)).collect();
     let (dz, dy, dt, u_hub, hub_ht, z_bot) = (h[0], h[1], h[2], h[3], h[4], h[5]);
     if !(dt.is_finite() && dt > 0.0 && dz.is_finite() && dy.is_finite()) {
         return Err(bad(format!("invalid steps dz={dz} dy={dy} dt={dt}")));
     }
-    if (ny > 1 && dy <= 0.0) || (nz > 1 && dz <= 0.0) {
+    if dy <= 0.0 || dz <= 0.0 {
         return Err(bad(format!("non-positive grid spacing dz={dz} dy={dy}")));
+    }
+    // A spacing too small to separate the heights (1e-45 m above 43 m is 43 m again) collapses
+    // the grid (found by tests/fuzz_bts.rs).
+    if dy < MIN_SPACING_M || dz < MIN_SPACING_M {
+        return Err(bad(format!(
+            "grid spacing dz={dz} m, dy={dy} m is below {MIN_SPACING_M} m"
+        )));
     }
     // Physical bounds: a wind field over a rotor, not a number that merely parses.
     if dz > MAX_SPACING_M || dy > MAX_SPACING_M || dt > MAX_DT_S {
@@ -293,9 +309,12 @@ pub fn read_bts_bytes(b: &[u8], name: &str) -> Result<BtsField, WindError> {
              (at most {MAX_DT_S} s)"
         )));
     }
-    if !(z_bot.is_finite() && z_bot >= 0.0) {
+    // Bounded above too: at 1e30 m the node heights no longer differ by dz (found by
+    // tests/fuzz_bts.rs).
+    if !(z_bot.is_finite() && (0.0..=MAX_HEIGHT_M).contains(&z_bot)) {
         return Err(bad(format!(
-            "lowest grid height z = {z_bot} m: must be finite and >= 0 (above the ground)"
+            "lowest grid height z = {z_bot} m: must be finite, >= 0 (above the ground) and at \
+             most {MAX_HEIGHT_M} m"
         )));
     }
     if !(hub_ht.is_finite() && hub_ht > 0.0 && hub_ht <= MAX_HEIGHT_M) {
