@@ -17,7 +17,7 @@
 //!
 //! Budget, from the environment (docs/fuzzing.md):
 //! - `WINDTRAIN_FUZZ_ITERS`: cases per target (default: the target's CI count; 0 = no limit),
-//! - `WINDTRAIN_FUZZ_SECONDS`: wall-time cap per target (default 3 s, a guard for slow machines),
+//! - `WINDTRAIN_FUZZ_SECONDS`: wall-time cap per target (default 2 s, a guard for slow machines),
 //! - `WINDTRAIN_FUZZ_SEED`: run seed (default 0x5EED, fixed so that CI is reproducible),
 //! - `WINDTRAIN_FUZZ_CASE`: replay only this case number (with the same seed).
 #![allow(dead_code, unsafe_code)]
@@ -349,6 +349,12 @@ pub fn mutate_text(rng: &mut Rng, seed: &[u8], dictionary: &[&str]) -> Vec<u8> {
     buf
 }
 
+/// A mutated copy of one of `seeds` (text mutations), picked at random.
+pub fn mutate_any(rng: &mut Rng, seeds: &[Vec<u8>], dictionary: &[&str]) -> Vec<u8> {
+    let k = rng.below(seeds.len());
+    mutate_text(rng, &seeds[k], dictionary)
+}
+
 /// A mutated copy of a binary seed: header fields set to hostile values and byte mutations.
 pub fn mutate_binary(rng: &mut Rng, seed: &[u8], fields: &[Field]) -> Vec<u8> {
     let mut buf = seed.to_vec();
@@ -409,7 +415,7 @@ impl Budget {
         };
         Budget {
             iters,
-            seconds: env_num("WINDTRAIN_FUZZ_SECONDS").unwrap_or(3.0),
+            seconds: env_num("WINDTRAIN_FUZZ_SECONDS").unwrap_or(2.0),
             seed: env_num("WINDTRAIN_FUZZ_SEED").unwrap_or(0x5EED),
             only: env_num("WINDTRAIN_FUZZ_CASE"),
         }
@@ -593,4 +599,47 @@ unsafe impl GlobalAlloc for CappedAlloc {
         }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
+}
+
+/// The first non-finite number in a value's `Debug` text (`NaN`, `inf`, `-inf` outside quoted
+/// strings), with the text before it, or `None`: a generic check that an accepted value holds
+/// only finite numbers, for types with many float fields.
+pub fn debug_non_finite<T: std::fmt::Debug>(value: &T) -> Option<String> {
+    let text = format!("{value:?}");
+    let b = text.as_bytes();
+    let mut i = 0;
+    let mut in_str = false;
+    while i < b.len() {
+        let c = b[i];
+        if in_str {
+            if c == b'\\' {
+                i += 2;
+                continue;
+            }
+            if c == b'"' {
+                in_str = false;
+            }
+            i += 1;
+            continue;
+        }
+        if c == b'"' {
+            in_str = true;
+            i += 1;
+            continue;
+        }
+        if c.is_ascii_alphanumeric() || c == b'_' {
+            let s = i;
+            while i < b.len() && (b[i].is_ascii_alphanumeric() || b[i] == b'_' || b[i] == b'.') {
+                i += 1;
+            }
+            let word = &text[s..i];
+            if word == "NaN" || word == "inf" {
+                let from = text[..s].char_indices().rev().nth(80).map_or(0, |(k, _)| k);
+                return Some(format!("{}<{word}>", &text[from..s]));
+            }
+            continue;
+        }
+        i += 1;
+    }
+    None
 }

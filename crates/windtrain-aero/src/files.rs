@@ -201,9 +201,15 @@ pub fn parse_aerodyn_blade(text: &str, file: &str) -> Result<Vec<BladeNode>, Aer
                 ),
             ));
         }
+        // NaN and infinities are refused here, with the line: a NaN span passed the ordering
+        // check and an infinite chord the sign check (found by tests/fuzz_files.rs).
         let p = |k: usize| -> Result<f64, AeroError> {
             f[k].parse::<f64>()
-                .map_err(|_| AeroError::parse(file, i, format!("`{}` is not a number", f[k])))
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    AeroError::parse(file, i, format!("`{}` is not a finite number", f[k]))
+                })
         };
         let id = p(6)?;
         if id < 1.0 || id.fract() != 0.0 {
@@ -238,6 +244,18 @@ pub fn parse_aerodyn_blade(text: &str, file: &str) -> Result<Vec<BladeNode>, Aer
         nodes.push(node);
     }
     Ok(nodes)
+}
+
+/// A turbine, blade or polar error of a file's values as a parse error naming `file` (line 0:
+/// the check sees values, not lines); parse and I/O errors already name their file.
+fn in_file(file: &str) -> impl Fn(AeroError) -> AeroError + '_ {
+    move |e| match e {
+        AeroError::Blade(_)
+        | AeroError::Turbine(_)
+        | AeroError::Polar { .. }
+        | AeroError::OperatingPoint(_) => AeroError::parse(file, 0, e.to_string()),
+        e => e,
+    }
 }
 
 /// Build a blade from AeroDyn nodes: `r = hub + span`; nodes at the hub or the tip are dropped.
@@ -402,7 +420,7 @@ fn load_fst_with(path: &Path, read: Reader) -> Result<Turbine, AeroError> {
     }
     let pitch = g("BlPitch(1)")?;
     let (rho, switches, polars, nodes) = load_aerodyn15(&rel(path, ad), read)?;
-    let blade = blade_from_nodes(&nodes, polars, hub, tip)?;
+    let blade = blade_from_nodes(&nodes, polars, hub, tip).map_err(in_file(&file))?;
     let t = Turbine {
         name: path
             .file_stem()
@@ -423,7 +441,7 @@ fn load_fst_with(path: &Path, read: Reader) -> Result<Turbine, AeroError> {
         switches,
         drivetrain: None,
     };
-    t.validate()?;
+    t.validate().map_err(in_file(&file))?;
     Ok(t)
 }
 
@@ -520,7 +538,8 @@ pub fn load_turbine_toml(path: &Path) -> Result<Turbine, AeroError> {
     let blade = if let Some(bf) = &tf.aerodyn_blade_file {
         let p = rel(path, bf);
         let nodes = parse_aerodyn_blade(&read_disk(&p)?, &p.display().to_string())?;
-        blade_from_nodes(&nodes, polars, tf.hub_radius_m, tf.tip_radius_m)?
+        blade_from_nodes(&nodes, polars, tf.hub_radius_m, tf.tip_radius_m)
+            .map_err(in_file(&file))?
     } else {
         let b = Blade {
             r_m: tf.r_m.clone(),
@@ -550,7 +569,9 @@ pub fn load_turbine_toml(path: &Path) -> Result<Turbine, AeroError> {
         switches: BemSwitches::default(),
         drivetrain: None,
     };
-    t.validate()?;
+    // The file named in the message (found by tests/fuzz_files.rs: "turbine: cone = NaN deg"
+    // did not say which file).
+    t.validate().map_err(in_file(&file))?;
     Ok(t)
 }
 
