@@ -158,6 +158,8 @@ pub enum Field {
     I32(usize),
     /// f32 at this byte offset.
     F32(usize),
+    /// f64 at this byte offset.
+    F64(usize),
 }
 
 /// Byte ranges of the tokens of `text` (split at whitespace, commas, semicolons, `=`).
@@ -370,6 +372,14 @@ pub fn mutate_binary(rng: &mut Rng, seed: &[u8], fields: &[Field]) -> Vec<u8> {
                         f32::from_bits(rng.next_u64() as u32)
                     } else {
                         *rng.pick(HOSTILE_F32)
+                    };
+                    (o, v.to_le_bytes().to_vec())
+                }
+                Field::F64(o) => {
+                    let v = if rng.one_in(4) {
+                        f64::from_bits(rng.next_u64())
+                    } else {
+                        *rng.pick(HOSTILE_F32) as f64
                     };
                     (o, v.to_le_bytes().to_vec())
                 }

@@ -239,7 +239,17 @@ pub fn parse_binary(bytes: &[u8], path: &str) -> Result<OpenFastOutput, OpenFast
     } else {
         10
     };
+    let at_chan = c.pos;
     let n_chan = c.count("NumOutChans")?;
+    // With no channel and no stored time (FileID 2, 3) nothing in the file bounds NT: the time
+    // column would be allocated from the count alone (found by tests/fuzz_inputs.rs).
+    if n_chan == 0 {
+        return Err(OpenFastError::Binary {
+            path: path.into(),
+            offset: at_chan as u64,
+            message: "NumOutChans = 0: the file has no output channel".into(),
+        });
+    }
     let nt = c.count("NT")?;
     let (a, b) = (c.f64("time scaling")?, c.f64("time scaling")?);
     let packed = id != NO_COMPRESS_WITHOUT_TIME;
@@ -296,6 +306,18 @@ pub fn parse_binary(bytes: &[u8], path: &str) -> Result<OpenFastOutput, OpenFast
         // a = TimeOut1, b = TimeIncr.
         (0..nt).map(|k| a + b * k as f64).collect()
     };
+    // Non-finite time scaling (or a TimeScl so small the division overflows) gave NaN or
+    // infinite times (found by tests/fuzz_inputs.rs).
+    if let Some(k) = time_s.iter().position(|t| !t.is_finite()) {
+        return Err(OpenFastError::Binary {
+            path: path.into(),
+            offset: 10,
+            message: format!(
+                "time of sample {k} is {} s: the time scaling ({a}, {b}) is unusable",
+                time_s[k]
+            ),
+        });
+    }
     let mut channels = vec![Vec::with_capacity(nt); n_chan];
     for _ in 0..nt {
         for (j, ch) in channels.iter_mut().enumerate() {
@@ -370,6 +392,15 @@ pub fn parse_text(text: &str, path: &str) -> Result<OpenFastOutput, OpenFastErro
                 }),
             })?;
             match j {
+                // The time axis must be finite (found by tests/fuzz_inputs.rs); channels are
+                // kept as stored and checked where they are used.
+                0 if !v.is_finite() => {
+                    return Err(OpenFastError::Text {
+                        path: path.into(),
+                        line: i + 1,
+                        message: format!("Time = {v} s is not finite"),
+                    });
+                }
                 0 => time_s.push(v),
                 j if j < n => channels[j - 1].push(v),
                 _ => {}
@@ -446,13 +477,17 @@ impl OpenFastOutput {
                 let f = si_factor(unit).ok_or_else(|| {
                     self.channel_err(format!("channel {n}: unknown unit `{unit}`"))
                 })?;
-                if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                // Checked after the unit factor: 1e308 kN-m is finite, its value in N m is not
+                // (found by tests/fuzz_inputs.rs).
+                let si: Vec<f64> = v.iter().map(|x| x * f).collect();
+                if let Some(k) = si.iter().position(|x| !x.is_finite()) {
                     return Err(self.channel_err(format!(
-                        "channel {n}: sample {k} (t = {} s) is not finite",
-                        self.time_s.get(k).copied().unwrap_or(f64::NAN)
+                        "channel {n}: sample {k} (t = {} s) = {} {unit} is not finite in SI units",
+                        self.time_s.get(k).copied().unwrap_or(f64::NAN),
+                        v[k]
                     )));
                 }
-                return Ok(Some((n.to_string(), v.iter().map(|x| x * f).collect())));
+                return Ok(Some((n.to_string(), si)));
             }
         }
         Ok(None)
@@ -529,7 +564,21 @@ impl OpenFastOutput {
             Some((_, v)) => v.iter().sum::<f64>() / v.len() as f64,
             None => f64::NAN,
         };
-        let power_w = torque.iter().zip(&omega).map(|(q, w)| q * w).collect();
+        let power_w: Vec<f64> = torque.iter().zip(&omega).map(|(q, w)| q * w).collect();
+        // Finite channels can still overflow in a product or the azimuth integral (found by
+        // tests/fuzz_inputs.rs).
+        for (what, v) in [
+            ("power = torque x speed", &power_w),
+            ("azimuth", &azimuth_rad),
+        ] {
+            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                return Err(self.channel_err(format!(
+                    "{what} at sample {k} (t = {} s) is not finite: torque or rotor speed \
+                     beyond any rotor",
+                    t[k]
+                )));
+            }
+        }
         Ok(AeroSeries {
             time_s: t.clone(),
             azimuth_rad,
