@@ -300,6 +300,11 @@ fn openfast_torque(path: &Path) -> Result<TorqueSeries, CliError> {
 fn read_torque_csv(path: &Path) -> Result<TorqueSeries, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
+    parse_torque_csv(&text, &path.display().to_string())
+}
+
+/// The series of a torque CSV's text (see [`read_torque_csv`]); `name` names the file in errors.
+pub(crate) fn parse_torque_csv(text: &str, name: &str) -> Result<TorqueSeries, CliError> {
     let mut time_s = Vec::new();
     let mut torque_n_m = Vec::new();
     for (i, line) in text.lines().enumerate() {
@@ -319,7 +324,7 @@ fn read_torque_csv(path: &Path) -> Result<TorqueSeries, CliError> {
                 return Err(CliError::input(format!(
                     "{}:{}: {} columns, expected two (time in s, torque in N m; a decimal point, \
                      not a comma)",
-                    path.display(),
+                    name,
                     i + 1,
                     cols.len()
                 )));
@@ -335,7 +340,7 @@ fn read_torque_csv(path: &Path) -> Result<TorqueSeries, CliError> {
             None => {
                 return Err(CliError::input(format!(
                     "{}:{}: expected two numbers (time in s, torque in N m), got `{line}`",
-                    path.display(),
+                    name,
                     i + 1
                 )));
             }
@@ -343,7 +348,7 @@ fn read_torque_csv(path: &Path) -> Result<TorqueSeries, CliError> {
     }
     let s = TorqueSeries { time_s, torque_n_m };
     s.check()
-        .map_err(|e| CliError::input(format!("{}: {e}", path.display())))?;
+        .map_err(|e| CliError::input(format!("{name}: {e}")))?;
     Ok(s)
 }
 
