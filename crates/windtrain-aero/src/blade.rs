@@ -65,10 +65,13 @@ impl Blade {
                     self.r_m[i - 1]
                 )));
             }
+            // At most the tip radius: a chord of 1e308 m validated and gave NaN loads (found by
+            // crates/windtrain-aero/tests/fuzz_files.rs).
             let c = self.chord_m[i];
-            if !(c.is_finite() && c > 0.0) {
+            if !(c.is_finite() && c > 0.0 && c <= tip_radius_m) {
                 return Err(AeroError::Blade(format!(
-                    "element {i} (r = {r} m): chord = {c} m must be positive"
+                    "element {i} (r = {r} m): chord = {c} m must be positive and at most the tip \
+                     radius ({tip_radius_m} m)"
                 )));
             }
             if !self.twist_rad[i].is_finite() {

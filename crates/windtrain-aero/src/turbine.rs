@@ -173,6 +173,11 @@ impl Drivetrain {
     }
 }
 
+/// Largest tip radius a turbine may have, m (today's largest rotors are near 150 m).
+pub const MAX_TIP_RADIUS_M: f64 = 500.0;
+/// Largest fluid density a turbine may have, kg/m^3 (sea water, for a tidal rotor, is 1025).
+pub const MAX_RHO_KG_M3: f64 = 2000.0;
+
 impl Turbine {
     /// Check every parameter; the message names the offending value.
     pub fn validate(&self) -> Result<(), AeroError> {
@@ -180,9 +185,14 @@ impl Turbine {
         if self.n_blades == 0 || self.n_blades > 10 {
             return t(format!("n_blades = {} must be in [1, 10]", self.n_blades));
         }
-        if !(self.tip_radius_m.is_finite() && self.tip_radius_m > 0.0) {
+        // Bounded above: at 1e308 m the rotor's area and loads overflow to NaN in a turbine that
+        // validated (found by crates/windtrain-aero/tests/fuzz_files.rs).
+        if !(self.tip_radius_m.is_finite()
+            && self.tip_radius_m > 0.0
+            && self.tip_radius_m <= MAX_TIP_RADIUS_M)
+        {
             return t(format!(
-                "tip_radius_m = {} must be positive",
+                "tip_radius_m = {} must be positive and at most {MAX_TIP_RADIUS_M} m",
                 self.tip_radius_m
             ));
         }
@@ -212,8 +222,12 @@ impl Turbine {
                 ));
             }
         }
-        if !(self.rho_kg_m3.is_finite() && self.rho_kg_m3 > 0.0) {
-            return t(format!("rho_kg_m3 = {} must be positive", self.rho_kg_m3));
+        if !(self.rho_kg_m3.is_finite() && self.rho_kg_m3 > 0.0 && self.rho_kg_m3 <= MAX_RHO_KG_M3)
+        {
+            return t(format!(
+                "rho_kg_m3 = {} must be positive and at most {MAX_RHO_KG_M3} kg/m^3",
+                self.rho_kg_m3
+            ));
         }
         if !(self.rotor_speed_rpm.is_finite() && self.rotor_speed_rpm > 0.0) {
             return t(format!(

@@ -141,7 +141,7 @@ fn fuzz_airfoil_info() {
         |input| {
             let (text, cols) = input.split_at(input.len() - 4);
             let cols = [cols[1] as usize, cols[2] as usize, cols[3] as usize];
-            let text = String::from_utf8_lossy(&text[..text.len() - 1]);
+            let text = String::from_utf8_lossy(text);
             match parse_airfoil_info(&text, name, cols) {
                 Ok(p) => polar_usable(&p).map(|_| true),
                 Err(e @ AeroError::Parse { .. }) => named(&e, name),
@@ -433,6 +433,9 @@ fn regressions_found_by_fuzzing() {
         ("rotor_speed_rpm", "-inf"),
         ("overhang_m", "inf"),
         ("pitch_deg", "9.2e18"),
+        // validated, then NaN power from the steady point (a 10-minute run found these)
+        ("tip_radius_m", "1e308"),
+        ("rho_kg_m3", "1e308"),
     ] {
         let text: String = seed
             .lines()
@@ -448,6 +451,9 @@ fn regressions_found_by_fuzzing() {
         let e = load_turbine_toml(&path).unwrap_err().to_string();
         assert!(e.contains("bad.toml"), "{key}: {e}");
     }
+    std::fs::write(&path, seed.replacen("2.55, ", "1e308, ", 1)).unwrap();
+    let e = load_turbine_toml(&path).unwrap_err().to_string();
+    assert!(e.contains("bad.toml") && e.contains("chord"), "{e}");
     // Likewise a deck whose ElastoDyn blade count the turbine check refuses.
     let deck = deck_copy("regression_fst");
     let ed = deck.join("NRELOffshrBsline5MW_Onshore_ElastoDyn.dat");

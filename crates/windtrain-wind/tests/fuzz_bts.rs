@@ -101,10 +101,11 @@ fn resize_counts(rng: &mut Rng, buf: &mut Vec<u8>) {
     if nz < 0 || ny < 0 || ntwr < 0 || nt < 0 || !(0..100_000).contains(&desc) {
         return;
     }
-    let n = 70 + desc as usize + 6 * (nz as usize * ny as usize + ntwr as usize) * nt as usize;
+    let n = 70 + desc as u128 + 6 * (nz as u128 * ny as u128 + ntwr as u128) * nt as u128;
     if n > 4 << 20 {
         return;
     }
+    let n = n as usize;
     let old = buf.len();
     buf.resize(n, 0);
     for b in buf.iter_mut().skip(old) {
