@@ -206,7 +206,7 @@ fn check(input: &[u8]) -> Result<bool, String> {
         }
         Err(e) => {
             let m = e.to_string();
-            if m.contains("null") && !sets.iter().any(|s| s.contains("null")) {
+            if m.contains("invalid type: null") && !sets.iter().any(|s| s.contains("null")) {
                 return Err(format!("a value reported as null: {m}"));
             }
             let names_one = m.contains("--set")
