@@ -169,7 +169,7 @@ fn expr(rng: &mut Rng) -> String {
                 .to_string(),
         },
         4 => rng.pick(VALUES).to_string(),
-        1 => {
+        5 => {
             let n = 1 + rng.below(300);
             if rng.one_in(2) {
                 format!("{}1{}", "[".repeat(n), "]".repeat(n))

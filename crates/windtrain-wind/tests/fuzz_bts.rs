@@ -143,7 +143,7 @@ fn check(bytes: &[u8]) -> Result<bool, String> {
     mutate::all_finite("y_m", &g.y_m)?;
     mutate::all_finite("z_m", &g.z_m)?;
     mutate::all_finite("header", &[g.dt_s, f.hub_speed_m_s, f.hub_height_m])?;
-    if !(g.dt_s > 0.0) {
+    if g.dt_s <= 0.0 {
         return Err(format!("accepted dt = {}", g.dt_s));
     }
     if let Some(i) = f.data.iter().chain(&f.tower).position(|v| !v.is_finite()) {
