@@ -52,7 +52,9 @@ fn parse_text(text: &str, format: ConfigFormat, source_name: &str) -> Result<Val
         message,
     };
     let value = match format {
-        ConfigFormat::Json => serde_json::from_str(text).map_err(|e| parse_err(e.to_string()))?,
+        ConfigFormat::Json => {
+            json_without_duplicates(text).map_err(|e| parse_err(e.to_string()))?
+        }
         ConfigFormat::Toml => {
             let v: toml::Table = toml::from_str(text).map_err(|e| parse_err(e.to_string()))?;
             toml_to_json(toml::Value::Table(v), "")?
@@ -65,6 +67,99 @@ fn parse_text(text: &str, format: ConfigFormat, source_name: &str) -> Result<Val
         )));
     }
     Ok(value)
+}
+
+/// Parse JSON text into a value tree, refusing a key that appears twice in one object (serde_json
+/// keeps the last silently; TOML refuses duplicates, and a configuration should not depend on
+/// which copy wins). The error names the key by its dotted path, with line and column.
+fn json_without_duplicates(text: &str) -> Result<Value, serde_json::Error> {
+    use serde::de::DeserializeSeed;
+    let mut de = serde_json::Deserializer::from_str(text);
+    let v = StrictJson {
+        path: String::new(),
+    }
+    .deserialize(&mut de)?;
+    de.end()?;
+    Ok(v)
+}
+
+/// Deserialisation seed of [`json_without_duplicates`]: the dotted path of the value being read.
+struct StrictJson {
+    path: String,
+}
+
+impl StrictJson {
+    fn child(&self, key: &str) -> StrictJson {
+        StrictJson {
+            path: if self.path.is_empty() {
+                key.to_string()
+            } else {
+                format!("{}.{key}", self.path)
+            },
+        }
+    }
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for StrictJson {
+    type Value = Value;
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for StrictJson {
+    type Value = Value;
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+    fn visit_bool<E>(self, b: bool) -> Result<Value, E> {
+        Ok(Value::Bool(b))
+    }
+    fn visit_i64<E>(self, i: i64) -> Result<Value, E> {
+        Ok(Value::from(i))
+    }
+    fn visit_u64<E>(self, u: u64) -> Result<Value, E> {
+        Ok(Value::from(u))
+    }
+    fn visit_f64<E>(self, x: f64) -> Result<Value, E> {
+        Ok(serde_json::Number::from_f64(x).map_or(Value::Null, Value::Number))
+    }
+    fn visit_str<E>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_string()))
+    }
+    fn visit_string<E>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
+    }
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_none<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut out = Vec::new();
+        while let Some(v) = seq.next_element_seed(StrictJson {
+            path: format!("{}[{}]", self.path, out.len()),
+        })? {
+            out.push(v);
+        }
+        Ok(Value::Array(out))
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut out = serde_json::Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            let child = self.child(&key);
+            if out.contains_key(&key) {
+                return Err(serde::de::Error::custom(format!(
+                    "duplicate key `{}`",
+                    child.path
+                )));
+            }
+            let v = map.next_value_seed(child)?;
+            out.insert(key, v);
+        }
+        Ok(Value::Object(out))
+    }
 }
 
 /// The JSON type name of `v`, for messages.
@@ -246,6 +341,20 @@ fn from_value<T: DeserializeOwned>(value: Value, source_name: &str) -> Result<T,
             };
             ConfigError::UnknownField { field, hint }
         } else {
+            // A section with its own deserialiser (the scenario's stage sections) reports
+            // "field: message"; join it to this path so the field reads `section.field`.
+            let (path, inner) = match inner.split_once(": ") {
+                Some((seg, rest))
+                    if path != "."
+                        && !seg.is_empty()
+                        && seg
+                            .chars()
+                            .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c)) =>
+                {
+                    (format!("{path}.{seg}"), rest.to_string())
+                }
+                _ => (path, inner),
+            };
             ConfigError::Parse {
                 source_name: source_name.to_string(),
                 message: if path == "." {
@@ -460,6 +569,36 @@ mod tests {
             tree,
             serde_json::json!({"level": {"kind": "intensity", "ti": 0.1}})
         );
+    }
+
+    /// Reliability probe C07: a JSON key given twice is refused with its path, line and the
+    /// file's name (serde_json alone keeps the last copy silently), at any depth.
+    #[test]
+    fn duplicate_json_keys_are_refused() {
+        let e =
+            from_str_strict::<Outer>(r#"{"wind": {"count": 32, "count": 4}}"#, ConfigFormat::Json)
+                .unwrap_err()
+                .to_string();
+        assert!(e.contains("duplicate key `wind.count`"), "{e}");
+        assert!(e.contains("line 1"), "{e}");
+        let e = from_str_strict::<Outer>(r#"{"name": "a", "name": "b"}"#, ConfigFormat::Json)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("duplicate key `name`"), "{e}");
+        let dir = std::env::temp_dir().join(format!("wt-core-dup-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("dup.json");
+        std::fs::write(&f, "{\"wind\": {\"count\": 3},\n \"wind\": {}}").unwrap();
+        let e = load::<Outer>(Some(&f), &[]).unwrap_err().to_string();
+        assert!(
+            e.contains("dup.json") && e.contains("duplicate key `wind`"),
+            "{e}"
+        );
+        // the same keys in different objects and arrays of objects are fine
+        let ok =
+            json_without_duplicates(r#"{"a": {"k": 1}, "b": {"k": 2}, "c": [{"k": 1}, {"k": 2}]}"#);
+        assert!(ok.is_ok());
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]
