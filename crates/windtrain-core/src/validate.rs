@@ -109,6 +109,17 @@ pub trait Validate {
     fn validate(&self) -> Result<(), ConfigError>;
 }
 
+/// A number as an error message shows it: plain for ordinary magnitudes, in exponent form for
+/// huge and tiny ones (`1e300`, not three hundred digits), `NaN`, `inf` and `-inf` as such.
+pub fn number(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() || a == 0.0 || (1e-4..1e15).contains(&a) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// `value` must be finite and strictly positive.
 pub fn positive(field: &str, value: f64, unit: &str) -> Result<(), ConfigError> {
     if value.is_finite() && value > 0.0 {
@@ -116,7 +127,7 @@ pub fn positive(field: &str, value: f64, unit: &str) -> Result<(), ConfigError> 
     } else {
         Err(ConfigError::out_of_range(
             field,
-            value,
+            number(value),
             format!("(0, inf) {unit}").trim_end(),
         ))
     }
@@ -129,7 +140,7 @@ pub fn non_negative(field: &str, value: f64, unit: &str) -> Result<(), ConfigErr
     } else {
         Err(ConfigError::out_of_range(
             field,
-            value,
+            number(value),
             format!("[0, inf) {unit}").trim_end(),
         ))
     }
@@ -148,8 +159,8 @@ pub fn in_range(
     } else {
         Err(ConfigError::out_of_range(
             field,
-            value,
-            format!("[{min}, {max}] {unit}").trim_end(),
+            number(value),
+            format!("[{}, {}] {unit}", number(min), number(max)).trim_end(),
         ))
     }
 }
@@ -186,6 +197,12 @@ mod tests {
         assert!(positive("dt_s", f64::NAN, "s").is_err());
         assert!(positive("dt_s", 0.0, "s").is_err());
         assert!(non_negative("ti", 0.0, "").is_ok());
+        // huge values in exponent form (probe review: 1e300 was printed with 301 digits)
+        let s = positive("m", -1e300, "kg").unwrap_err().to_string();
+        assert!(s.starts_with("m = -1e300 is out of range"), "{s}");
+        assert_eq!(number(2.5), "2.5");
+        assert_eq!(number(1e-300), "1e-300");
+        assert_eq!(number(f64::NAN), "NaN");
     }
 
     #[test]
