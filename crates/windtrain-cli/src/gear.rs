@@ -162,7 +162,8 @@ fn run_modes(a: ModesArgs) -> CliResult {
         cfg.gearbox.carrier_speed_rpm = rpm;
     }
     let model = build(&cfg.gearbox, &a.common)?;
-    let modes = model.modes()?;
+    let analysis = model.modal_analysis()?;
+    let modes = &analysis.modes;
     let fm = cfg.gearbox.mesh_frequency_hz();
     let rpm = cfg.gearbox.carrier_speed_rpm;
     // Campbell table: natural frequencies do not depend on speed in this model (gyroscopic and
@@ -216,16 +217,21 @@ fn run_modes(a: ModesArgs) -> CliResult {
         "equally_spaced": cfg.gearbox.equally_spaced(),
         "mesh_frequency_hz": fm,
         "gyroscopic_terms": "neglected (frequencies valid at zero carrier speed)",
+        "condition_number": analysis.condition_number,
+        "lowest_frequency_relative_error_bound": analysis.relative_error,
         "modes": list,
         "campbell": { "carrier_speed_rpm": speeds, "mesh_harmonics": harmonics, "crossings": crossings },
         "warnings": model.warnings,
     });
     let mut text = format!(
-        "{} modes of the {}-planet gearbox (mesh frequency {:.3} Hz at {} rpm)\n",
+        "{} modes of the {}-planet gearbox (mesh frequency {:.3} Hz at {} rpm)\n\
+         condition number {:.3e} (lowest frequency good to {:.1e} relative)\n",
         modes.len(),
         cfg.gearbox.planet_count,
         fm,
-        rpm
+        rpm,
+        analysis.condition_number,
+        0.5 * analysis.relative_error
     );
     let _ = writeln!(
         text,

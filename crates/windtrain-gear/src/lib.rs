@@ -42,7 +42,7 @@ pub use loadsharing::{
     GlobalLoadSharing, PerMesh, PerMeshSide, PlanetSharing, WindowAccumulator, WindowStats,
 };
 pub use model::{Central, GearModel, Layout, MeshKind, Side};
-pub use modes::{Mode, ModeClass};
+pub use modes::{MODAL_TOLERANCE, ModalAnalysis, Mode, ModeClass};
 pub use simulate::{
     FullRecorder, GearRun, Integration, LimitMethod, NoRecorder, Recorder, Sample, StepLimit,
     TorqueSeries, integrate, simulate, stability_limit,

@@ -2,7 +2,10 @@
 //! Eritenel & Parker 2009 for helical sets).
 //!
 //! Frequencies from the symmetric eigenproblem of M^-1/2 K M^-1/2 (gyroscopic terms neglected, so
-//! the result holds at zero carrier speed). Classification: with N equally spaced identical planets
+//! the result holds at zero carrier speed), with the known rigid-body rotation deflated by a
+//! Householder reflector so that it is exactly 0 Hz and the elastic spectrum is solved alone; the
+//! condition number of that spectrum is reported, and a problem whose lowest frequency cannot be
+//! resolved in double precision (stiffness or mass ratios near 1e290) is refused. Classification: with N equally spaced identical planets
 //! the cyclic shift R (planet n -> n+1, central x-y rotated by 2 pi / N) commutes with K and M, so
 //! each eigenspace splits into harmonic classes k (planet pattern e^{i k psi_n}): k = 0 rotational
 //! (-axial), k = 1 or N-1 translational (-tilting), 2 <= k <= N-2 planet modes. A cluster of equal
@@ -46,6 +49,33 @@ pub struct Mode {
     pub purity: f64,
     /// Mass-normalised mode shape (m or rad per sqrt(kg)).
     pub shape: Vec<f64>,
+}
+
+/// Largest relative error of the lowest elastic eigenvalue accepted by
+/// [`GearModel::modal_analysis`] (n eps cond; 1e-4 keeps frequencies to 5e-5 relative, far
+/// below the model's own uncertainty, and allows condition numbers up to about 1e10).
+pub const MODAL_TOLERANCE: f64 = 1e-4;
+
+/// Condition number lmax / lmin of an elastic spectrum of `n` DOFs and the bound n eps cond on
+/// the relative error of its lowest eigenvalue (infinite when lmin is not positive).
+fn conditioning(lmin: f64, lmax: f64, n: usize) -> (f64, f64) {
+    let cond = if lmin > 0.0 && lmax.is_finite() {
+        lmax / lmin
+    } else {
+        f64::INFINITY
+    };
+    (cond, n as f64 * f64::EPSILON * cond)
+}
+
+/// The natural modes with the conditioning of the eigenproblem they came from.
+#[derive(Debug, Clone, Serialize)]
+pub struct ModalAnalysis {
+    /// Modes sorted by frequency, the rigid-body rotation first.
+    pub modes: Vec<Mode>,
+    /// Largest over smallest elastic eigenvalue of M^-1/2 K M^-1/2 (dimensionless).
+    pub condition_number: f64,
+    /// Bound on the lowest elastic eigenvalue's relative error, n eps cond (dimensionless).
+    pub relative_error: f64,
 }
 
 impl GearModel {
@@ -100,44 +130,124 @@ impl GearModel {
 
     /// Natural modes of the mean-stiffness model, sorted by frequency, classified.
     pub fn modes(&self) -> Result<Vec<Mode>, GearError> {
+        self.modal_analysis().map(|a| a.modes)
+    }
+
+    /// Natural modes with the conditioning of the eigenproblem (see [`ModalAnalysis`]); an error
+    /// when the lowest elastic frequency cannot be computed to [`MODAL_TOLERANCE`].
+    pub fn modal_analysis(&self) -> Result<ModalAnalysis, GearError> {
         let n = self.dofs();
         let np = self.layout.planets;
         let k = self.stiffness_matrix();
         let isq: Vec<f64> = self.mass.iter().map(|m| 1.0 / m.sqrt()).collect();
         let a = DMatrix::from_fn(n, n, |i, j| k[(i, j)] * isq[i] * isq[j]);
-        let eig = SymmetricEigen::try_new(a, 1e-15, 100_000).ok_or_else(|| {
+        if a.iter().any(|x| !x.is_finite()) {
+            return Err(GearError::Numerical(
+                "the mass-normalised stiffness matrix has non-finite entries (stiffness or mass beyond the floating-point range)".into(),
+            ));
+        }
+        // Deflate the known rigid-body rotation r: q = M^1/2 r / |M^1/2 r| is an exact null vector
+        // of A = M^-1/2 K M^-1/2, so a Householder reflector H (H q = e_0) turns A into
+        // [[0, 0], [0, C]] and the elastic modes are those of C. The rigid mode is then exact
+        // (0 Hz, by construction) instead of whichever eigenvalues fall under a threshold.
+        let mut q: DVector<f64> = DVector::from_iterator(
+            n,
+            self.rigid_mode
+                .iter()
+                .zip(&self.mass)
+                .map(|(r, m)| r * m.sqrt()),
+        );
+        q /= q.norm();
+        // |A q| / (n max|A_ij|) with A scaled first, so that huge entries do not overflow.
+        let amax = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let residual = if amax > 0.0 {
+            (&a * &q).unscale(amax).norm() / n as f64
+        } else {
+            0.0
+        };
+        if residual > 1e-9 {
+            return Err(GearError::Numerical(format!(
+                "the rigid-body rotation is not force-free in the stiffness matrix (|K r| / |K| = {residual:.3e})"
+            )));
+        }
+        let mut w = q.clone();
+        w[0] += if q[0] >= 0.0 { 1.0 } else { -1.0 };
+        let ww = w.norm_squared();
+        // H = I - 2 w w^T / (w^T w); H A H applied as two rank-one updates.
+        let householder = |m: &DMatrix<f64>| -> DMatrix<f64> {
+            let wt_m = w.transpose() * m; // 1 x n
+            let mut hm = m - (&w * wt_m) * (2.0 / ww);
+            let hm_w = &hm * &w; // n x 1
+            hm -= (hm_w * w.transpose()) * (2.0 / ww);
+            hm
+        };
+        let b = householder(&a);
+        let c = DMatrix::from_fn(n - 1, n - 1, |i, j| {
+            0.5 * (b[(i + 1, j + 1)] + b[(j + 1, i + 1)])
+        });
+        let eig = SymmetricEigen::try_new(c, 1e-15, 100_000).ok_or_else(|| {
             GearError::Numerical("symmetric eigen decomposition did not converge".into())
         })?;
-        let mut order: Vec<usize> = (0..n).collect();
+        let mut order: Vec<usize> = (0..n - 1).collect();
         order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
         let lam: Vec<f64> = order.iter().map(|&i| eig.eigenvalues[i]).collect();
         let vecs: Vec<DVector<f64>> = order
             .iter()
-            .map(|&i| eig.eigenvectors.column(i).into_owned())
+            .map(|&i| {
+                let v = eig.eigenvectors.column(i);
+                let mut full = DVector::zeros(n);
+                full.rows_mut(1, n - 1).copy_from(&v);
+                let s = w.dot(&full) * 2.0 / ww;
+                full - &w * s
+            })
             .collect();
         let lmax = lam.iter().fold(0.0f64, |m, &x| m.max(x.abs()));
+        let lmin = lam.first().copied().unwrap_or(0.0);
+        // A backward-stable symmetric eigensolver has absolute eigenvalue errors of order
+        // n eps |A|; the lowest eigenvalue's relative error is then n eps lmax / lmin.
+        let (condition_number, relative_error) = conditioning(lmin, lmax, n);
+        if !(relative_error <= MODAL_TOLERANCE) {
+            let dof = vecs
+                .first()
+                .and_then(|u| {
+                    u.iter()
+                        .enumerate()
+                        .max_by(|x, y| x.1.abs().total_cmp(&y.1.abs()))
+                        .map(|(i, _)| i)
+                })
+                .and_then(|i| self.layout.dof_names().get(i).cloned())
+                .unwrap_or_default();
+            return Err(GearError::Numerical(format!(
+                "the modal eigenproblem is ill-conditioned: the largest and smallest elastic eigenvalues of M^-1/2 K M^-1/2 differ by {condition_number:.3e} \
+                 (lowest elastic mode mostly `{dof}`), so its frequency would carry a relative error up to {relative_error:.1e} (limit {MODAL_TOLERANCE:e}); \
+                 bring the stiffnesses (gearbox.*_n_per_m) and masses (gearbox.*_mass_kg, *_inertia_kg_m2) closer to each other"
+            )));
+        }
         let classes: Vec<usize> = (0..=np / 2).collect();
         let symmetric = self.config.equally_spaced();
 
         let mut modes = Vec::with_capacity(n);
+        modes.push(Mode {
+            frequency_hz: 0.0,
+            class: ModeClass::RigidBody,
+            harmonic: 0,
+            multiplicity: 1,
+            purity: 1.0,
+            shape: q.iter().zip(&isq).map(|(x, s)| x * s).collect(),
+        });
+        let n_el = n - 1;
         let mut i = 0;
-        while i < n {
+        while i < n_el {
             // Cluster of (numerically) equal eigenvalues.
             let mut j = i + 1;
-            while j < n && (lam[j] - lam[i]).abs() <= 1e-8 * lam[i].abs() + 1e-12 * lmax {
+            while j < n_el && (lam[j] - lam[i]).abs() <= 1e-8 * lam[i].abs() + 1e-12 * lmax {
                 j += 1;
             }
             let d = j - i;
             let b: Vec<&DVector<f64>> = vecs[i..j].iter().collect();
             let lam_c = lam[i..j].iter().sum::<f64>() / d as f64;
-            let rigid = lam_c.abs() <= 1e-9 * lmax;
-            let freq = |l: f64| {
-                if rigid {
-                    0.0
-                } else {
-                    l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
-                }
-            };
+            let rigid = false;
+            let freq = |l: f64| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI);
             let to_shape =
                 |u: &DVector<f64>| -> Vec<f64> { u.iter().zip(&isq).map(|(x, s)| x * s).collect() };
             if symmetric {
@@ -220,7 +330,11 @@ impl GearModel {
                 .total_cmp(&b.frequency_hz)
                 .then(a.harmonic.cmp(&b.harmonic))
         });
-        Ok(modes)
+        Ok(ModalAnalysis {
+            modes,
+            condition_number,
+            relative_error,
+        })
     }
 }
 
@@ -233,5 +347,25 @@ fn class_of(k: usize, n: usize, rigid: bool) -> ModeClass {
         ModeClass::Translational
     } else {
         ModeClass::Planet
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The refusal threshold: n eps cond against MODAL_TOLERANCE, a non-positive lowest
+    /// eigenvalue (a mechanism) always refused.
+    #[test]
+    fn conditioning_bound() {
+        let (c, e) = conditioning(1.0, 1e6, 44);
+        assert_eq!(c, 1e6);
+        assert!((e - 44.0 * f64::EPSILON * 1e6).abs() < 1e-20 && e <= MODAL_TOLERANCE);
+        let (_, e) = conditioning(1.0, 1e290, 44);
+        assert!(e > MODAL_TOLERANCE);
+        for lmin in [0.0, -1.0, f64::NAN] {
+            let (c, e) = conditioning(lmin, 1.0, 44);
+            assert!(c.is_infinite() && !(e <= MODAL_TOLERANCE));
+        }
     }
 }
