@@ -326,6 +326,10 @@ impl GearboxConfig {
 }
 
 impl Validate for GearboxConfig {
+    /// Stiffnesses, masses and inertias have physical bounds (mesh [1e6, 1e13] N/m, supports and
+    /// couplings [1e3, 1e15] N/m, masses [0.01, 1e6] kg, inertias [1e-3, 1e7] kg m^2): beyond them
+    /// the stiffness matrix cannot be factored or its spectrum resolved in double precision
+    /// (property tests: a 1e-300 N/m mesh validated and then failed in the gear stage).
     fn validate(&self) -> Result<(), ConfigError> {
         in_range_usize("sun_teeth", self.sun_teeth, 8, 1000)?;
         in_range_usize("planet_teeth", self.planet_teeth, 8, 1000)?;
@@ -367,7 +371,8 @@ impl Validate for GearboxConfig {
                 in_range(&format!("planet_angles_deg[{i}]"), *a, -360.0, 720.0, "deg")?;
             }
         }
-        positive("normal_module_m", self.normal_module_m, "m")?;
+        // a 1e-300 m module validated and left a singular stiffness matrix (property tests)
+        in_range("normal_module_m", self.normal_module_m, 1e-4, 1.0, "m")?;
         in_range("helix_angle_deg", self.helix_angle_deg, 0.0, 45.0, "deg")?;
         in_range(
             "normal_pressure_angle_deg",
@@ -401,29 +406,59 @@ impl Validate for GearboxConfig {
                 ));
             }
         }
-        positive("sun_mass_kg", self.sun_mass_kg, "kg")?;
-        positive("planet_mass_kg", self.planet_mass_kg, "kg")?;
-        positive("ring_mass_kg", self.ring_mass_kg, "kg")?;
-        positive("carrier_mass_kg", self.carrier_mass_kg, "kg")?;
-        positive("sun_inertia_kg_m2", self.sun_inertia_kg_m2, "kg m^2")?;
-        positive("planet_inertia_kg_m2", self.planet_inertia_kg_m2, "kg m^2")?;
-        positive("ring_inertia_kg_m2", self.ring_inertia_kg_m2, "kg m^2")?;
-        positive(
-            "carrier_inertia_kg_m2",
-            self.carrier_inertia_kg_m2,
+        in_range("sun_mass_kg", self.sun_mass_kg, 1e-2, 1e6, "kg")?;
+        in_range("planet_mass_kg", self.planet_mass_kg, 1e-2, 1e6, "kg")?;
+        in_range("ring_mass_kg", self.ring_mass_kg, 1e-2, 1e6, "kg")?;
+        in_range("carrier_mass_kg", self.carrier_mass_kg, 1e-2, 1e6, "kg")?;
+        in_range(
+            "sun_inertia_kg_m2",
+            self.sun_inertia_kg_m2,
+            1e-3,
+            1e7,
             "kg m^2",
         )?;
-        positive(
+        in_range(
+            "planet_inertia_kg_m2",
+            self.planet_inertia_kg_m2,
+            1e-3,
+            1e7,
+            "kg m^2",
+        )?;
+        in_range(
+            "ring_inertia_kg_m2",
+            self.ring_inertia_kg_m2,
+            1e-3,
+            1e7,
+            "kg m^2",
+        )?;
+        in_range(
+            "carrier_inertia_kg_m2",
+            self.carrier_inertia_kg_m2,
+            1e-3,
+            1e7,
+            "kg m^2",
+        )?;
+        in_range(
             "sun_planet_mesh_n_per_m",
             self.sun_planet_mesh_n_per_m,
+            1e6,
+            1e13,
             "N/m",
         )?;
-        positive(
+        in_range(
             "ring_planet_mesh_n_per_m",
             self.ring_planet_mesh_n_per_m,
+            1e6,
+            1e13,
             "N/m",
         )?;
-        positive("helix_face_width_m", self.helix_face_width_m, "m")?;
+        in_range(
+            "helix_face_width_m",
+            self.helix_face_width_m,
+            1e-4,
+            10.0,
+            "m",
+        )?;
         in_range("sun_profile_shift", self.sun_profile_shift, -1.0, 1.5, "")?;
         in_range(
             "planet_profile_shift",
@@ -448,26 +483,62 @@ impl Validate for GearboxConfig {
             "",
         )?;
         in_range("mesh_damping_ratio", self.mesh_damping_ratio, 0.0, 1.0, "")?;
-        positive("sun_support_n_per_m", self.sun_support_n_per_m, "N/m")?;
-        positive("planet_support_n_per_m", self.planet_support_n_per_m, "N/m")?;
-        positive("ring_support_n_per_m", self.ring_support_n_per_m, "N/m")?;
-        positive(
+        in_range(
+            "sun_support_n_per_m",
+            self.sun_support_n_per_m,
+            1e3,
+            1e15,
+            "N/m",
+        )?;
+        in_range(
+            "planet_support_n_per_m",
+            self.planet_support_n_per_m,
+            1e3,
+            1e15,
+            "N/m",
+        )?;
+        in_range(
+            "ring_support_n_per_m",
+            self.ring_support_n_per_m,
+            1e3,
+            1e15,
+            "N/m",
+        )?;
+        in_range(
             "carrier_support_n_per_m",
             self.carrier_support_n_per_m,
+            1e3,
+            1e15,
             "N/m",
         )?;
-        positive(
+        in_range(
             "ring_torsional_support_n_per_m",
             self.ring_torsional_support_n_per_m,
+            1e3,
+            1e15,
             "N/m",
         )?;
-        positive("sun_coupling_n_per_m", self.sun_coupling_n_per_m, "N/m")?;
-        positive(
+        in_range(
+            "sun_coupling_n_per_m",
+            self.sun_coupling_n_per_m,
+            1e3,
+            1e15,
+            "N/m",
+        )?;
+        in_range(
             "planet_coupling_n_per_m",
             self.planet_coupling_n_per_m,
+            1e3,
+            1e15,
             "N/m",
         )?;
-        positive("ring_coupling_n_per_m", self.ring_coupling_n_per_m, "N/m")?;
+        in_range(
+            "ring_coupling_n_per_m",
+            self.ring_coupling_n_per_m,
+            1e3,
+            1e15,
+            "N/m",
+        )?;
         in_range("support_damping_s", self.support_damping_s, 0.0, 0.1, "s")?;
         in_range_usize("te_sun_planet_m", self.te_sun_planet_m.len(), 0, 50)?;
         in_range_usize("te_ring_planet_m", self.te_ring_planet_m.len(), 0, 50)?;
@@ -594,7 +665,9 @@ impl Validate for GearboxConfig {
                 "finite N m",
             ));
         }
-        positive("input_power_w", self.input_power_w, "W")?;
+        // 1 GW is far above any single drivetrain; 1e300 W gave a nominal torque that made the
+        // load-sharing window's "net positive load" test fail after the run
+        in_range("input_power_w", self.input_power_w, 1e-3, 1e9, "W")?;
         positive("carrier_speed_rpm", self.carrier_speed_rpm, "rpm")?;
         Ok(())
     }

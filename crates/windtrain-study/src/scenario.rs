@@ -46,6 +46,8 @@ impl Default for SimulationConfig {
 impl Validate for SimulationConfig {
     fn validate(&self) -> Result<(), ConfigError> {
         positive("duration_s", self.duration_s, "s")?;
+        // the rotor run's bound (aero.duration_s), named here where the user sets it
+        in_range("duration_s", self.duration_s, 0.0, 1e6, "s")?;
         non_negative("transient_s", self.transient_s, "s")?;
         in_range("output_rate_hz", self.output_rate_hz, 1e-3, 1e5, "Hz")?;
         if self.transient_s >= self.duration_s {
@@ -148,11 +150,15 @@ impl Validate for PaperConfig {
         }
         in_range_usize("grid_points", self.grid_points, 2, 50)?;
         positive("grid_min_n_per_m", self.grid_min_n_per_m, "N/m")?;
-        if self.grid_max_n_per_m <= self.grid_min_n_per_m || !self.grid_max_n_per_m.is_finite() {
-            return Err(ConfigError::out_of_range(
-                "grid_max_n_per_m",
-                self.grid_max_n_per_m,
-                &format!("({}, inf) N/m", self.grid_min_n_per_m),
+        positive("grid_max_n_per_m", self.grid_max_n_per_m, "N/m")?;
+        if self.grid_max_n_per_m <= self.grid_min_n_per_m {
+            return Err(ConfigError::inconsistent(
+                &["grid_min_n_per_m", "grid_max_n_per_m"],
+                format!(
+                    "the grid's highest stiffness {} N/m must exceed its lowest {} N/m",
+                    windtrain_core::validate::number(self.grid_max_n_per_m),
+                    windtrain_core::validate::number(self.grid_min_n_per_m)
+                ),
             ));
         }
         for (i, a) in self.shear_exponents.iter().enumerate() {

@@ -256,7 +256,7 @@ fn in_range_open_low(field: &str, value: f64, hi: f64, unit: &str) -> Result<(),
     if value > hi {
         return Err(ConfigError::out_of_range(
             field,
-            value,
+            windtrain_core::validate::number(value),
             &format!("(0, {hi}] {unit}"),
         ));
     }
@@ -294,10 +294,16 @@ impl Validate for WindConfig {
             ));
         }
         if self.n_steps() > 100_000_000 {
-            return Err(ConfigError::out_of_range(
-                "duration_s",
-                self.duration_s,
-                "at most 1e8 time steps of dt_s",
+            // Both fields named: in a scenario the duration comes from simulation.duration_s and
+            // the step is what the user set.
+            return Err(ConfigError::inconsistent(
+                &["duration_s", "dt_s"],
+                format!(
+                    "duration_s / dt_s = {} / {} = {:e} time steps is more than the limit of 1e8",
+                    self.duration_s,
+                    self.dt_s,
+                    self.duration_s / self.dt_s
+                ),
             ));
         }
         match self.turbulence_level {
@@ -336,7 +342,8 @@ impl Validate for WindConfig {
         }
         in_range("coherence_floor", self.coherence_floor, 0.0, 1e-3, "")?;
         in_range("shear_exponent", self.shear_exponent, -0.5, 1.0, "")?;
-        positive("overhang_m", self.overhang_m, "m")?;
+        // 100 m is ten times any turbine's overhang; 1e300 overflowed the tower-shadow flow to NaN
+        in_range_open_low("overhang_m", self.overhang_m, 100.0, "m")?;
         positive("tower_top_radius_m", self.tower_top_radius_m, "m")?;
         positive("tower_base_radius_m", self.tower_base_radius_m, "m")?;
         for (name, r) in [
@@ -344,17 +351,27 @@ impl Validate for WindConfig {
             ("tower_base_radius_m", self.tower_base_radius_m),
         ] {
             if r >= self.overhang_m {
-                return Err(ConfigError::out_of_range(
-                    name,
-                    r,
-                    &format!(
-                        "(0, {}) m: the tower must stay behind the rotor plane (overhang_m)",
-                        self.overhang_m
+                // both named: either may be the one to change
+                return Err(ConfigError::inconsistent(
+                    &[name, "overhang_m"],
+                    format!(
+                        "{name} = {} m reaches the rotor plane {} m upwind of the tower axis: \
+                         the tower must stay behind it (radius < overhang_m)",
+                        windtrain_core::validate::number(r),
+                        windtrain_core::validate::number(self.overhang_m)
                     ),
                 ));
             }
         }
         non_negative("memory_limit_mib", self.memory_limit_mib, "MiB")?;
+        if self.memory_limit_mib > 0.0 && self.memory_limit_mib < 1.0 {
+            // no field fits in less than a MiB: such a limit only refuses every run later
+            return Err(ConfigError::out_of_range(
+                "memory_limit_mib",
+                windtrain_core::validate::number(self.memory_limit_mib),
+                "0 (the available memory) or [1, inf) MiB",
+            ));
+        }
         in_range_usize("tower_points", self.tower_points, 0, 1024)?;
         let lowest = self.grid_bottom_m() - self.tower_points as f64 * self.grid_dz_m();
         if self.tower_points > 0 && lowest <= 0.0 {
