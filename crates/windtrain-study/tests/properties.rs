@@ -374,9 +374,9 @@ fn every_valid_short_scenario_runs_with_finite_results() {
     .unwrap();
     let (cases, ran) = (cases.into_inner(), ran.into_inner());
     eprintln!("{ran} of {cases} generated scenarios validated and ran");
-    // Not vacuous: about a quarter to a third of the one-to-three-field changes stay valid and
-    // short (23 to 44 of 96 and of 150 seen).
-    assert!(5 * ran >= cases, "only {ran} of {cases} ran");
+    // Not vacuous: a fifth to a third of the one-to-three-field changes stay valid and short
+    // (19 to 44 of 96 and of 150 seen); fewer than an eighth would mean the generator drifted.
+    assert!(8 * ran >= cases, "only {ran} of {cases} ran");
 }
 
 /// The stage configurations alone, with the keys the scenario sets from elsewhere (wind duration,
