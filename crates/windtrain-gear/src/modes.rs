@@ -206,7 +206,7 @@ impl GearModel {
         // A backward-stable symmetric eigensolver has absolute eigenvalue errors of order
         // n eps |A|; the lowest eigenvalue's relative error is then n eps lmax / lmin.
         let (condition_number, relative_error) = conditioning(lmin, lmax, n);
-        if !(relative_error <= MODAL_TOLERANCE) {
+        if relative_error.is_nan() || relative_error > MODAL_TOLERANCE {
             let dof = vecs
                 .first()
                 .and_then(|u| {
@@ -365,7 +365,7 @@ mod tests {
         assert!(e > MODAL_TOLERANCE);
         for lmin in [0.0, -1.0, f64::NAN] {
             let (c, e) = conditioning(lmin, 1.0, 44);
-            assert!(c.is_infinite() && !(e <= MODAL_TOLERANCE));
+            assert!(c.is_infinite() && (e.is_nan() || e > MODAL_TOLERANCE));
         }
     }
 }

@@ -3,6 +3,8 @@
 //! sum(omega^2) = trace(M^-1 K), a general (non-symmetric) eigensolver of the first-order system,
 //! the eigen-residual of every mode, and Lin & Parker's class counts with their multiplicities.
 
+#![allow(clippy::unwrap_used)]
+
 use windtrain_gear::{BoundaryCondition, GearError, GearModel, GearboxConfig, ModeClass};
 
 /// Teeth 40/20/80 assemble for N = 3..6 (as in gear_physics.rs), all four supports `k` N/m.

@@ -19,6 +19,8 @@
 //! `PROPTEST_CASES=1500 PROPTEST_RNG_SEED=3 cargo test -p windtrain-study --test properties`.
 //! The regression tests at the end pin the validation holes these properties found.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed, TestRunner};
 use serde_json::Value;
