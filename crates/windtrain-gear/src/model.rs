@@ -553,6 +553,30 @@ impl GearModel {
         (s.k, s.c)
     }
 
+    /// Torque the carrier transmits to the planets, N m, at state (q, q'): minus r_c times the
+    /// tangential planet-bearing forces k (d - e_p) + c d' summed over every planet and both
+    /// helix halves (positive for a driving torque). Newton on the carrier's torsion gives
+    /// J_c theta_c'' = T_in - this (boundary condition (a); with the drivetrain the low-speed
+    /// shaft's torque replaces T_in; with `gyroscopic` the projected inertia terms add), so it
+    /// equals the input torque in static equilibrium and differs by the carrier's inertial
+    /// torque J_c theta_c'' in motion. This is the torque the gear meshes carry (docs/model.md,
+    /// "Outputs and load sharing").
+    pub fn carrier_torque_n_m(&self, q: &[f64], v: &[f64]) -> f64 {
+        let rc = self.geometry.carrier_radius_m;
+        // `bearing` is [planet][side][radial, tangential, axial]: every third from index 1.
+        let f: f64 = self
+            .bearing
+            .iter()
+            .skip(1)
+            .step_by(3)
+            .map(|&i| {
+                let s = &self.springs[i];
+                s.k * (s.project(q) - s.offset) + s.c * s.project(v)
+            })
+            .sum();
+        -rc * f
+    }
+
     /// External load vector for carrier torque `t` (N m): +t on the carrier and the balancing
     /// -t / i on the sun, split equally between its halves (boundary condition (a)).
     pub(crate) fn load_vector(&self, t: f64, out: &mut [f64]) {

@@ -10,9 +10,12 @@
 //! [`mod@super::collect`] builds the lifetime results from the case files alone, without the time
 //! series.
 //!
-//! The carrier torque is the torque that drives the gear stage: the rotor's aerodynamic hub
-//! torque (the gear model has no low-speed-shaft compliance and the rotor inertia sits in the
-//! rotor stage), sampled at the gear stage's output times.
+//! The carrier torque is the torque the gearbox carries, from the gear model's response:
+//! [`windtrain_gear::GearModel::carrier_torque_n_m`], r_c times the tangential planet-bearing
+//! forces over every planet and helix half, at the gear stage's output samples. It equals the
+//! hub torque that drives the gear stage less the carrier's inertial torque J_c theta_c''
+//! (docs/model.md, gear stage "Outputs and load sharing"). Its DELs, the LDD and the K_gamma
+//! binning use it.
 //!
 //! Folder layout: `DIR/campaign.json` (manifest: the resolved campaign, its hash, the cases),
 //! `DIR/cases/<id>.json` (one result per case, written through `windtrain_core::fsio` as the case
@@ -36,7 +39,7 @@ use crate::fatigue::{
     DamageEquivalentLoad, KGammaByTorque, LoadDuration, Speed, TorqueBins, del_from_cycles,
     k_gamma_by_torque, load_duration, rainflow,
 };
-use crate::pipeline::{AeroSeries, InflowSource, StageTiming, gear_stage, rotor_run};
+use crate::pipeline::{InflowSource, LeftRight, StageTiming, rotor_run};
 use crate::timeseries::{interpolate, write_json};
 use crate::warnings::{Warning, scenario_warnings};
 
@@ -158,6 +161,75 @@ pub(crate) fn fatigue_of(
     })
 }
 
+/// What the campaign keeps of the gear stage, at its output samples.
+#[derive(Default)]
+struct CampaignGear {
+    /// Sample times, s.
+    time_s: Vec<f64>,
+    /// Torque the carrier transmits to the planets, N m.
+    carrier_torque_n_m: Vec<f64>,
+    /// Sun-planet mesh forces, N.
+    sun_planet_force_n: LeftRight,
+    /// Ring-planet mesh forces, N.
+    ring_planet_force_n: LeftRight,
+}
+
+impl windtrain_gear::Recorder for CampaignGear {
+    fn start(&mut self, model: &windtrain_gear::GearModel, samples: usize) {
+        let n = model.layout.planets;
+        let lr = || LeftRight {
+            left: (0..n).map(|_| Vec::with_capacity(samples)).collect(),
+            right: (0..n).map(|_| Vec::with_capacity(samples)).collect(),
+        };
+        self.time_s = Vec::with_capacity(samples);
+        self.carrier_torque_n_m = Vec::with_capacity(samples);
+        self.sun_planet_force_n = lr();
+        self.ring_planet_force_n = lr();
+    }
+
+    fn record(&mut self, model: &windtrain_gear::GearModel, s: &windtrain_gear::Sample<'_>) {
+        use windtrain_gear::{MeshKind, Side};
+        let lay = &model.layout;
+        self.time_s.push(s.time_s);
+        self.carrier_torque_n_m
+            .push(model.carrier_torque_n_m(s.displacement, s.velocity));
+        for (mesh, force) in [
+            (MeshKind::SunPlanet, &mut self.sun_planet_force_n),
+            (MeshKind::RingPlanet, &mut self.ring_planet_force_n),
+        ] {
+            for side in Side::BOTH {
+                let f = match side {
+                    Side::Left => &mut force.left,
+                    Side::Right => &mut force.right,
+                };
+                for (p, fp) in f.iter_mut().enumerate() {
+                    fp.push(s.mesh_force_n[lay.mesh_index(mesh, side, p)]);
+                }
+            }
+        }
+    }
+}
+
+/// The gear stage of a case, driven by the hub torque `hub_torque_n_m` at `time_s` (from 0):
+/// the scenario's gearbox and gear solver, keeping the mesh forces and the carrier torque (the
+/// campaign does not use the gear stage's load-sharing window, so it is not formed).
+fn campaign_gear(
+    s: &crate::scenario::Scenario,
+    time_s: &[f64],
+    hub_torque_n_m: &[f64],
+    progress: &Progress,
+) -> Result<CampaignGear, StudyError> {
+    let cfg = s.stage_configs()?;
+    let model = windtrain_gear::GearModel::new(&cfg.gearbox)?;
+    let torque = windtrain_gear::TorqueSeries {
+        time_s: time_s.to_vec(),
+        torque_n_m: hub_torque_n_m.to_vec(),
+    };
+    let mut rec = CampaignGear::default();
+    windtrain_gear::integrate(&model, &torque, &cfg.gear_solver, progress, None, &mut rec)?;
+    Ok(rec)
+}
+
 /// Run one case: wind, rotor (with the scenario's controller), gear, and the reductions.
 /// Returns the result and the wall time per stage.
 pub fn run_case(
@@ -171,17 +243,8 @@ pub fn run_case(
     let ts = &run.series;
     let t_start = ts.time_s.first().copied().unwrap_or(0.0);
     let time: Vec<f64> = ts.time_s.iter().map(|t| t - t_start).collect();
-    let aero = AeroSeries {
-        time_s: time.clone(),
-        azimuth_rad: ts.azimuth_rad.clone(),
-        hub_torque_n_m: ts.hub_torque_n_m.clone(),
-        blade_torque_n_m: ts.blade_torque_n_m.clone(),
-        thrust_n: ts.rotor_thrust_n.clone(),
-        power_w: ts.power_w.clone(),
-        hub_mean_speed_m_s: run.hub_mean_speed_m_s,
-    };
     let t0 = Instant::now();
-    let gear = gear_stage(s, &aero, progress)?;
+    let gear = campaign_gear(s, &time, &ts.hub_torque_n_m, progress)?;
     let mut timing = run.timing_s;
     timing.gear_s = t0.elapsed().as_secs_f64();
 
@@ -278,7 +341,7 @@ pub fn run_case(
     }
     // Gear channels at the gear samples.
     let gt = &gear.time_s[kg..];
-    let carrier = interpolate(&time, &ts.hub_torque_n_m, gt);
+    let carrier = gear.carrier_torque_n_m[kg..].to_vec();
     ch.push(("carrier_torque".into(), "N m", carrier.clone(), true));
     let n_planets = gear.sun_planet_force_n.left.len();
     for (tag, lr) in [
@@ -319,13 +382,10 @@ pub fn run_case(
     let edges = TorqueBins::Edges {
         edges_n_m: a.torque_edges_n_m.clone(),
     };
-    let ldd = load_duration(
-        &time[ka..],
-        &ts.hub_torque_n_m[ka..],
-        Speed::Series(&speed_rad_s),
-        &edges,
-    )?;
-    let whole = |lr: &crate::pipeline::LeftRight| -> Vec<Vec<f64>> {
+    // The LDD of the carrier torque at the gear samples, with the rotor speed at those times.
+    let gear_speed = interpolate(&time[ka..], &speed_rad_s, gt);
+    let ldd = load_duration(gt, &carrier, Speed::Series(&gear_speed), &edges)?;
+    let whole = |lr: &LeftRight| -> Vec<Vec<f64>> {
         (0..n_planets)
             .map(|p| {
                 lr.left[p][kg..]

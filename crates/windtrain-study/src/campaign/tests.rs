@@ -355,3 +355,62 @@ fn a_cancelled_campaign_keeps_nothing_half_written_and_resumes() {
     let n = std::fs::read_dir(dir.0.join("cases")).map_or(0, |d| d.count());
     assert_eq!(n, 0);
 }
+
+fn stat<'a>(r: &'a CaseResult, name: &str) -> &'a super::run::ChannelStats {
+    r.statistics.iter().find(|s| s.name == name).unwrap()
+}
+
+fn fat<'a>(r: &'a CaseResult, name: &str) -> &'a super::run::ChannelFatigue {
+    r.fatigue.iter().find(|s| s.name == name).unwrap()
+}
+
+#[test]
+fn carrier_torque_is_the_gear_models_and_the_exact_integrator_gives_the_same_channel() {
+    let c = small();
+    let mut f = case_files(&c).unwrap().remove(2);
+    let (rk4, _) = run_case(&f, &Progress::new()).unwrap();
+    // The mean carrier torque is the mean hub torque: the carrier's inertial torque
+    // J_c theta_c'' averages to J_c (theta_c'(end) - theta_c'(start)) / T, and the two means are
+    // over different samples of one smooth record (aero step vs 50 Hz gear output: a trapezoid
+    // versus a rectangle rule, 1e-3 relative covers it).
+    let (hub, car) = (stat(&rk4, "hub_torque"), stat(&rk4, "carrier_torque"));
+    eprintln!(
+        "hub mean {:.6e} std {:.4e}; carrier mean {:.6e} std {:.4e}",
+        hub.mean, hub.std, car.mean, car.std
+    );
+    assert!((car.mean - hub.mean).abs() < 1e-3 * hub.mean.abs());
+    // Its DELs are the hub torque's up to the carrier's inertial torque (small far below the
+    // gear modes: (f / f_mode)^2 of the load) and the sampling (the gear's 50 Hz output catches
+    // the peaks of the aero-step record less exactly): 2 % bounds both (seen: 0.15 %).
+    let (dh, dc) = (fat(&rk4, "hub_torque"), fat(&rk4, "carrier_torque"));
+    for (a, b) in dh.del.iter().zip(&dc.del) {
+        eprintln!(
+            "m = {}: hub DEL {:.4e}, carrier DEL {:.4e}",
+            a.wohler_exponent, a.del, b.del
+        );
+        assert!((b.del - a.del).abs() < 0.02 * a.del);
+    }
+    // The exact discretisation gives the same channel: the 0.1 % on DELs and statistics.
+    f.scenario.gear_solver.integrator = windtrain_gear::GearIntegrator::Exact;
+    let (ex, _) = run_case(&f, &Progress::new()).unwrap();
+    let (a, b) = (fat(&rk4, "carrier_torque"), fat(&ex, "carrier_torque"));
+    for (x, y) in a.del.iter().zip(&b.del) {
+        let rel = (y.del - x.del).abs() / x.del;
+        eprintln!(
+            "m = {}: rk4 {:.6e} exact {:.6e} ({rel:.1e})",
+            x.wohler_exponent, x.del, y.del
+        );
+        assert!(rel < 1e-3, "m = {}: {rel}", x.wohler_exponent);
+    }
+    let (x, y) = (stat(&rk4, "carrier_torque"), stat(&ex, "carrier_torque"));
+    for (p, q) in [
+        (x.mean, y.mean),
+        (x.max, y.max),
+        (x.min, y.min),
+        (x.std, y.std),
+    ] {
+        assert!((p - q).abs() < 1e-3 * p.abs(), "{p} vs {q}");
+    }
+    // The LDD holds the counted gear record's time either way.
+    assert!((rk4.ldd.total_time_s - ex.ldd.total_time_s).abs() < 1e-9);
+}
