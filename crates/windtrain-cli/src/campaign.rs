@@ -40,6 +40,11 @@ struct RunArgs {
     /// Replace a folder that holds a different campaign (its cases are deleted).
     #[arg(long)]
     overwrite: bool,
+    /// Collect the results even if some cases failed (they are named in the results and the
+    /// report; each bin's hours are shared by its finished seeds). Without it, failed cases end
+    /// the run with exit code 1 and their list, after every other case has run.
+    #[arg(long)]
+    allow_incomplete: bool,
     /// `--config` is the campaign file; `--set` overrides its fields (e.g. `--set seeds_per_bin=2`).
     #[command(flatten)]
     common: Common,
@@ -65,6 +70,10 @@ struct CollectArgs {
     /// The campaign folder.
     #[arg(value_name = "DIR")]
     dir: PathBuf,
+    /// Collect over the finished cases even if some are missing or failed (named in the results
+    /// and the report; each bin's hours are shared by its finished seeds).
+    #[arg(long)]
+    allow_incomplete: bool,
     #[command(flatten)]
     common: Common,
 }
@@ -150,6 +159,7 @@ fn summary_json(dir: &Path, r: &CampaignResults) -> serde_json::Value {
         "schedules": r.schedules,
         "lifetime_del": r.lifetime_del,
         "equivalent_torque": r.equivalent_torque,
+        "incomplete": r.incomplete,
     })
 }
 
@@ -183,7 +193,14 @@ fn run_all(a: RunArgs) -> CliResult {
             bar.finish_and_clear();
         });
         let r = windtrain_core::with_threads(a.common.threads, || {
-            campaign::run_campaign(&c, &a.out, a.overwrite, &progress, &status)
+            campaign::run_campaign(
+                &c,
+                &a.out,
+                a.overwrite,
+                a.allow_incomplete,
+                &progress,
+                &status,
+            )
         });
         finished.store(true, Ordering::Relaxed);
         r
@@ -194,12 +211,15 @@ fn run_all(a: RunArgs) -> CliResult {
             .flat_map(|c| c.warnings.iter())
             .collect::<Vec<_>>(),
     );
-    let extra = format!(
+    let mut extra = format!(
         " ({} run, {} kept from an earlier run) in {:.1} s",
         status.done() - status.resumed(),
         status.resumed(),
         t0.elapsed().as_secs_f64()
     );
+    if let Some(inc) = &out.incomplete {
+        extra.push_str(&format!("\n  {}", inc.note()));
+    }
     a.common.report(
         &summary_json(&a.out, &out),
         &summary_text(&a.out, &out, &extra),
@@ -262,7 +282,13 @@ fn run_case(a: RunCaseArgs) -> CliResult {
 /// `windtrain campaign collect DIR`.
 fn collect(a: CollectArgs) -> CliResult {
     no_config(&a.common, "collect")?;
-    let r = windtrain_core::with_threads(a.common.threads, || campaign::collect(&a.dir))?;
+    let r = windtrain_core::with_threads(a.common.threads, || {
+        campaign::collect_with(&a.dir, a.allow_incomplete)
+    })?;
+    let extra = r
+        .incomplete
+        .as_ref()
+        .map_or(String::new(), |inc| format!("\n  {}", inc.note()));
     a.common
-        .report(&summary_json(&a.dir, &r), &summary_text(&a.dir, &r, ""))
+        .report(&summary_json(&a.dir, &r), &summary_text(&a.dir, &r, &extra))
 }

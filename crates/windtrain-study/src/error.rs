@@ -38,6 +38,17 @@ pub enum StudyError {
     /// Data that a post-processing step cannot use (lengths differ, no samples in a window, ...).
     #[error("{0}")]
     Data(String),
+    /// Cases of a campaign failed (each recorded as `DIR/cases/<id>.error.json`); the other
+    /// cases finished and are kept.
+    #[error("{failed} of {total} campaign cases failed: {list}")]
+    CasesFailed {
+        /// Number of failed cases.
+        failed: usize,
+        /// Cases in the campaign.
+        total: usize,
+        /// The failed cases with their errors, one line.
+        list: String,
+    },
     /// A `--resume` folder holds results of a different sweep.
     #[error("cannot resume from {path}: {message}")]
     Resume {
@@ -73,6 +84,7 @@ impl HasKind for StudyError {
                 ErrorKind::Input
             }
             StudyError::Cancelled(_) => ErrorKind::Cancelled,
+            StudyError::CasesFailed { .. } => ErrorKind::Failed,
             StudyError::Io { .. } => ErrorKind::Io,
             StudyError::Wind(e) => e.kind(),
             StudyError::Aero(e) => e.kind(),

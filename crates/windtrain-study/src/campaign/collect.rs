@@ -20,7 +20,10 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::run::{CASE_RESULT_FORMAT, CaseResult, Manifest, read_manifest, result_path};
+use super::run::{
+    CASE_RESULT_FORMAT, CaseResult, Manifest, failure_list, read_failure, read_manifest,
+    result_path,
+};
 use crate::StudyError;
 use crate::climate::WindBins;
 use crate::fatigue::{
@@ -102,17 +105,78 @@ pub struct CampaignResults {
     pub k_gamma_ring_planet: KGammaByTorque,
     /// The case results, in case order.
     pub cases: Vec<CaseResult>,
+    /// Collected without some cases (`allow_incomplete`): which, and how the hours were shared.
+    /// Absent for a complete campaign.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub incomplete: Option<Incomplete>,
 }
 
-/// Read every case result of the folder's manifest; missing ones are an error naming them.
+/// What an incomplete collection left out.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Incomplete {
+    /// Cases with no result and no failure record.
+    pub missing: Vec<String>,
+    /// Failed cases: `(id, message)` from their `cases/<id>.error.json`.
+    pub failed: Vec<(String, String)>,
+    /// Lifetime hours of the bin and yaw angles with no finished case at all, h (left out).
+    pub hours_left_out: f64,
+}
+
+impl Incomplete {
+    /// One line for the report and the command line.
+    pub fn note(&self) -> String {
+        let mut s = format!(
+            "Incomplete campaign: {} case(s) missing, {} failed",
+            self.missing.len(),
+            self.failed.len()
+        );
+        if !self.missing.is_empty() {
+            let shown: Vec<&str> = self.missing.iter().take(10).map(String::as_str).collect();
+            s.push_str(&format!(
+                " (missing: {}{})",
+                shown.join(", "),
+                if self.missing.len() > 10 { ", ..." } else { "" }
+            ));
+        }
+        if !self.failed.is_empty() {
+            s.push_str(&format!(" (failed: {})", failure_list(&self.failed)));
+        }
+        s.push_str(". Each bin and yaw angle's hours are shared over the seeds that finished");
+        if self.hours_left_out > 0.0 {
+            s.push_str(&format!(
+                "; {:.1} h of bins with no finished case are left out",
+                self.hours_left_out
+            ));
+        }
+        s.push('.');
+        s
+    }
+}
+
+/// Read every case result of the folder's manifest; missing and failed ones are an error naming
+/// them.
 pub fn read_results(dir: &Path) -> Result<(Manifest, Vec<CaseResult>), StudyError> {
+    read_results_with(dir, false).map(|(m, c, _)| (m, c))
+}
+
+/// Read the case results of the folder's manifest. Missing or failed cases are an error naming
+/// them unless `allow_incomplete`; then the finished cases' hours are renormalised so that each
+/// bin and yaw angle's hours are shared by its finished seeds, and the gaps are returned.
+pub fn read_results_with(
+    dir: &Path,
+    allow_incomplete: bool,
+) -> Result<(Manifest, Vec<CaseResult>, Option<Incomplete>), StudyError> {
     let m = read_manifest(dir)?;
     let mut out = Vec::with_capacity(m.cases.len());
     let mut missing = Vec::new();
+    let mut failed = Vec::new();
     for case in &m.cases {
         let p = result_path(dir, &case.id);
         let Ok(text) = std::fs::read_to_string(&p) else {
-            missing.push(case.id.clone());
+            match read_failure(dir, &m.hash, case) {
+                Some(f) => failed.push((case.id.clone(), f.message)),
+                None => missing.push(case.id.clone()),
+            }
             continue;
         };
         let r: CaseResult = serde_json::from_str(&text).map_err(|e| StudyError::Resume {
@@ -127,18 +191,61 @@ pub fn read_results(dir: &Path) -> Result<(Manifest, Vec<CaseResult>), StudyErro
         }
         out.push(r);
     }
-    if !missing.is_empty() {
-        let shown: Vec<&str> = missing.iter().take(10).map(String::as_str).collect();
-        return Err(StudyError::Data(format!(
-            "{}: {} of {} cases have no result yet ({}{}); run them (`windtrain campaign run-case` or `windtrain campaign`) before collecting",
-            dir.display(),
-            missing.len(),
-            m.cases.len(),
-            shown.join(", "),
-            if missing.len() > 10 { ", ..." } else { "" }
-        )));
+    if missing.is_empty() && failed.is_empty() {
+        return Ok((m, out, None));
     }
-    Ok((m, out))
+    if !allow_incomplete || out.is_empty() {
+        let mut msg = format!("{}: ", dir.display());
+        if !missing.is_empty() {
+            let shown: Vec<&str> = missing.iter().take(10).map(String::as_str).collect();
+            msg.push_str(&format!(
+                "{} of {} cases have no result yet ({}{}); ",
+                missing.len(),
+                m.cases.len(),
+                shown.join(", "),
+                if missing.len() > 10 { ", ..." } else { "" }
+            ));
+        }
+        if !failed.is_empty() {
+            msg.push_str(&format!(
+                "{} of {} cases failed: {}; ",
+                failed.len(),
+                m.cases.len(),
+                failure_list(&failed)
+            ));
+        }
+        msg.push_str(if out.is_empty() {
+            "no case has finished, nothing to collect"
+        } else {
+            "run them (`windtrain campaign run-case` or `windtrain campaign`, which retries failed cases) before collecting, or collect with --allow-incomplete (Python: allow_incomplete=True)"
+        });
+        return Err(StudyError::Data(msg));
+    }
+    // Renormalise: each (bin, yaw) keeps its hours, shared by its finished seeds.
+    let n_yaw = m.config.yaw_misalignment_deg.len().max(1) as f64;
+    let mut hours_left_out = 0.0;
+    for (ib, bin) in m.bins.bins.iter().enumerate() {
+        for iy in 0..m.config.yaw_misalignment_deg.len() {
+            let here = |c: &CaseResult| c.case.bin == ib && c.case.yaw_index == iy;
+            let n = out.iter().filter(|c| here(c)).count();
+            if n == 0 {
+                hours_left_out += bin.hours / n_yaw;
+                continue;
+            }
+            for c in out.iter_mut().filter(|c| here(c)) {
+                c.case.hours = bin.hours / (n_yaw * n as f64);
+            }
+        }
+    }
+    Ok((
+        m,
+        out,
+        Some(Incomplete {
+            missing,
+            failed,
+            hours_left_out,
+        }),
+    ))
 }
 
 /// Lifetime DELs from the cases' damage sums (module doc).
@@ -247,8 +354,15 @@ fn schedules(m: &Manifest, cases: &[CaseResult]) -> Vec<BinSchedule> {
 /// Build the results of the campaign in `dir` from its case results (module doc), write them
 /// under `dir/results/` (CSV and JSON) and `dir/report.html`, and return them.
 pub fn collect(dir: &Path) -> Result<CampaignResults, StudyError> {
-    let (m, cases) = read_results(dir)?;
-    let results = build(&m, cases)?;
+    collect_with(dir, false)
+}
+
+/// [`collect`], and with `allow_incomplete` over the finished cases only (missing and failed
+/// cases named in the results and the report, hours renormalised: [`read_results_with`]).
+pub fn collect_with(dir: &Path, allow_incomplete: bool) -> Result<CampaignResults, StudyError> {
+    let (m, cases, incomplete) = read_results_with(dir, allow_incomplete)?;
+    let mut results = build(&m, cases)?;
+    results.incomplete = incomplete;
     write_results(dir, &m, &results)?;
     Ok(results)
 }
@@ -277,6 +391,7 @@ pub fn build(m: &Manifest, cases: Vec<CaseResult>) -> Result<CampaignResults, St
         k_gamma_sun_planet: merge_k_gamma(&sp)?,
         k_gamma_ring_planet: merge_k_gamma(&rp)?,
         cases,
+        incomplete: None,
     })
 }
 

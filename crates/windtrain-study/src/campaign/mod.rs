@@ -21,7 +21,9 @@ pub mod run;
 #[cfg(test)]
 mod tests;
 
-pub use collect::{CampaignResults, collect};
+pub use collect::{CampaignResults, Incomplete, collect, collect_with};
 pub use config::{CampaignConfig, ResolvedCampaign};
 pub use plan::{CaseFile, CaseSpec, case_files, read_case_file};
-pub use run::{CampaignStatus, CaseResult, Manifest, plan, run_campaign, run_case, run_case_into};
+pub use run::{
+    CampaignStatus, CaseFailure, CaseResult, Manifest, plan, run_campaign, run_case, run_case_into,
+};

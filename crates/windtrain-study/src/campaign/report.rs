@@ -113,6 +113,10 @@ pub fn write(path: &Path, m: &Manifest, r: &CampaignResults) -> Result<(), Study
                 .round()
         ),
     ];
+    let mut intro = intro;
+    if let Some(inc) = &r.incomplete {
+        intro.push(inc.note());
+    }
     let mut sections = Vec::new();
 
     // Bins.

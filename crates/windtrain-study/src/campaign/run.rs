@@ -19,7 +19,8 @@
 //!
 //! Folder layout: `DIR/campaign.json` (manifest: the resolved campaign, its hash, the cases),
 //! `DIR/cases/<id>.json` (one result per case, written through `windtrain_core::fsio` as the case
-//! finishes), `DIR/timing/<id>.json` (wall times, kept apart so results are byte-identical run to
+//! finishes), `DIR/cases/<id>.error.json` (a case that failed: its error kind and message; the
+//! other cases go on, a rerun retries it and deletes the record when it succeeds), `DIR/timing/<id>.json` (wall times, kept apart so results are byte-identical run to
 //! run), `DIR/plan/<id>.json` (case files, by `plan`).
 
 use std::path::{Path, PathBuf};
@@ -29,7 +30,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use windtrain_core::Progress;
+use windtrain_core::{ErrorKind, HasKind, Progress, Validate};
 
 use super::config::ResolvedCampaign;
 use super::plan::{CaseFile, CaseSpec, case_files, plan_path};
@@ -47,6 +48,50 @@ use crate::warnings::{Warning, scenario_warnings};
 pub const CASE_RESULT_FORMAT: &str = "windtrain-campaign-result/1";
 /// Format tag of the manifest.
 pub const MANIFEST_FORMAT: &str = "windtrain-campaign/1";
+
+/// Format tag of a failed case's record.
+pub const CASE_ERROR_FORMAT: &str = "windtrain-campaign-error/1";
+
+/// A case that failed (`DIR/cases/<id>.error.json`): a simulation error, an instability or an
+/// invalid case. Cancellation and file errors stop the campaign instead and leave no record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseFailure {
+    /// [`CASE_ERROR_FORMAT`].
+    pub format: String,
+    /// Hash of the campaign.
+    pub campaign_hash: String,
+    /// The case.
+    pub case: CaseSpec,
+    /// The error's kind (`Input`: an invalid case; `Failed`: a simulation that did not finish).
+    pub kind: ErrorKind,
+    /// The error message.
+    pub message: String,
+}
+
+/// Path of the failure record of case `id` under `dir`.
+pub fn error_path(dir: &Path, id: &str) -> PathBuf {
+    dir.join("cases").join(format!("{id}.error.json"))
+}
+
+/// The failure record of `case` in `dir`, if there is one of the campaign `hash`.
+pub fn read_failure(dir: &Path, hash: &str, case: &CaseSpec) -> Option<CaseFailure> {
+    let text = std::fs::read_to_string(error_path(dir, &case.id)).ok()?;
+    let f: CaseFailure = serde_json::from_str(&text).ok()?;
+    (f.format == CASE_ERROR_FORMAT && f.campaign_hash == hash && f.case == *case).then_some(f)
+}
+
+/// `id (message)` for up to 10 failures, one line.
+pub(crate) fn failure_list(failures: &[(String, String)]) -> String {
+    let mut s: Vec<String> = failures
+        .iter()
+        .take(10)
+        .map(|(id, m)| format!("{id} ({})", m.replace('\n', " ")))
+        .collect();
+    if failures.len() > 10 {
+        s.push(format!("and {} more", failures.len() - 10));
+    }
+    s.join("; ")
+}
 
 /// DLC 1.1-style statistics of one channel over the counted window.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -238,6 +283,8 @@ pub fn run_case(
 ) -> Result<(CaseResult, StageTiming), StudyError> {
     let s = &file.scenario;
     let a = &file.analysis;
+    s.validate()
+        .map_err(|e| e.prefixed(&format!("case {}: scenario", file.case.id)))?;
     let run = rotor_run(s, InflowSource::Generated, progress)?;
     progress.check()?;
     let ts = &run.series;
@@ -546,12 +593,32 @@ pub fn run_case_into(
     if !force && let Some(r) = finished(dir, file) {
         return Ok((r, false));
     }
-    let (r, timing) = run_case(file, progress)?;
+    let err_path = error_path(dir, &file.case.id);
+    let (r, timing) = match run_case(file, progress) {
+        Ok(x) => x,
+        Err(e) if e.ends_a_sweep() => return Err(e),
+        Err(e) => {
+            write_json(
+                &err_path,
+                &CaseFailure {
+                    format: CASE_ERROR_FORMAT.into(),
+                    campaign_hash: file.campaign_hash.clone(),
+                    case: file.case.clone(),
+                    kind: e.kind(),
+                    message: e.to_string(),
+                },
+            )?;
+            return Err(e);
+        }
+    };
     write_json(&result_path(dir, &file.case.id), &r)?;
     write_json(
         &dir.join("timing").join(format!("{}.json", file.case.id)),
         &timing,
     )?;
+    if err_path.exists() {
+        std::fs::remove_file(&err_path).map_err(|e| StudyError::io(&err_path, e))?;
+    }
     Ok((r, true))
 }
 
@@ -561,6 +628,7 @@ pub struct CampaignStatus {
     total: AtomicUsize,
     done: AtomicUsize,
     resumed: AtomicUsize,
+    failed: AtomicUsize,
     running: Mutex<Vec<String>>,
     started: Mutex<Option<Instant>>,
 }
@@ -582,19 +650,23 @@ impl CampaignStatus {
     pub fn resumed(&self) -> usize {
         self.resumed.load(Ordering::Relaxed)
     }
+    /// Cases that failed in this run (recorded, not counted as done).
+    pub fn failed(&self) -> usize {
+        self.failed.load(Ordering::Relaxed)
+    }
     /// Ids of the cases being run now.
     pub fn running(&self) -> Vec<String> {
         self.running.lock().map(|g| g.clone()).unwrap_or_default()
     }
-    /// Estimated time left, s (None before the first computed case finishes): the mean wall time
-    /// per computed case so far, times the cases left, over the cases running at once.
+    /// Estimated time left, s (None before the first computed case finishes): the wall time so
+    /// far over the cases computed (finished or failed), times the cases left.
     pub fn eta_s(&self) -> Option<f64> {
         let t0 = (*self.started.lock().ok()?)?;
-        let computed = self.done() - self.resumed();
+        let computed = self.done() + self.failed() - self.resumed();
         if computed == 0 {
             return None;
         }
-        let left = self.total() - self.done();
+        let left = self.total().saturating_sub(self.done() + self.failed());
         Some(t0.elapsed().as_secs_f64() / computed as f64 * left as f64)
     }
     /// One line: `cases 3/8 (2 kept), running b01-y00-s00, about 40 s left`.
@@ -603,14 +675,28 @@ impl CampaignStatus {
         if self.resumed() > 0 {
             s.push_str(&format!(" ({} kept)", self.resumed()));
         }
-        let r = self.running();
-        if !r.is_empty() {
-            s.push_str(&format!(", running {}", r.join(" ")));
-        }
-        if let Some(e) = self.eta_s() {
-            s.push_str(&format!(", about {e:.0} s left"));
+        let d = self.detail();
+        if !d.is_empty() {
+            s.push_str(", ");
+            s.push_str(&d);
         }
         s
+    }
+    /// The line without the counts: `1 failed, running b01-y00-s00, about 40 s left` (empty
+    /// when there is nothing to say), for a bar that shows the counts itself.
+    pub fn detail(&self) -> String {
+        let mut parts = Vec::new();
+        if self.failed() > 0 {
+            parts.push(format!("{} failed", self.failed()));
+        }
+        let r = self.running();
+        if !r.is_empty() {
+            parts.push(format!("running {}", r.join(" ")));
+        }
+        if let Some(e) = self.eta_s() {
+            parts.push(format!("about {e:.0} s left"));
+        }
+        parts.join(", ")
     }
     fn set_running(&self, id: &str, on: bool) {
         if let Ok(mut g) = self.running.lock() {
@@ -624,13 +710,17 @@ impl CampaignStatus {
 }
 
 /// Run every case of the campaign into `dir` on the caller's rayon pool (see the module doc),
-/// keeping finished cases of the same campaign, then collect the results
-/// ([`super::collect::collect`]). `progress` carries cancellation (cases already written stay)
-/// and the stages' step counts; `status` the case counts for display.
+/// keeping finished cases of the same campaign and retrying failed ones, then collect the
+/// results ([`super::collect::collect_with`]). A case that fails is recorded
+/// (`cases/<id>.error.json`) and the others go on; at the end the failures are an error listing
+/// them ([`StudyError::CasesFailed`]), unless `allow_incomplete`: then the results are collected
+/// over the finished cases and say which are missing. `progress` carries cancellation (cases
+/// already written stay) and the stages' step counts; `status` the case counts for display.
 pub fn run_campaign(
     c: &ResolvedCampaign,
     dir: &Path,
     overwrite: bool,
+    allow_incomplete: bool,
     progress: &Progress,
     status: &CampaignStatus,
 ) -> Result<super::collect::CampaignResults, StudyError> {
@@ -652,15 +742,40 @@ pub fn run_campaign(
             !keep
         })
         .collect();
+    let failures: Mutex<Vec<(usize, String, String)>> = Mutex::new(Vec::new());
     todo.par_iter()
         .try_for_each(|f| -> Result<(), StudyError> {
             progress.check()?;
             status.set_running(&f.case.id, true);
             let r = run_case_into(f, dir, true, progress);
             status.set_running(&f.case.id, false);
-            r?;
-            status.done.fetch_add(1, Ordering::Relaxed);
+            match r {
+                Ok(_) => {
+                    status.done.fetch_add(1, Ordering::Relaxed);
+                }
+                Err(e) if e.ends_a_sweep() => return Err(e),
+                Err(e) => {
+                    status.failed.fetch_add(1, Ordering::Relaxed);
+                    if let Ok(mut g) = failures.lock() {
+                        g.push((f.case.index, f.case.id.clone(), e.to_string()));
+                    }
+                }
+            }
             Ok(())
         })?;
-    super::collect::collect(dir)
+    let mut failures = failures.into_inner().unwrap_or_default();
+    failures.sort();
+    if !failures.is_empty() && !allow_incomplete {
+        let list: Vec<(String, String)> = failures.into_iter().map(|(_, i, m)| (i, m)).collect();
+        return Err(StudyError::CasesFailed {
+            failed: list.len(),
+            total: files.len(),
+            list: format!(
+                "{} (records in {}; the finished cases are kept: fix and run again to retry the failed ones, or collect with allow-incomplete)",
+                failure_list(&list),
+                dir.join("cases").join("<id>.error.json").display()
+            ),
+        });
+    }
+    super::collect::collect_with(dir, allow_incomplete)
 }

@@ -244,7 +244,7 @@ fn small_campaign_end_to_end_resume_refuse_and_plan_equal_one_command() {
     let dir = TempDir::new("e2e");
     let one = dir.0.join("one");
     let status = CampaignStatus::new();
-    let r = run_campaign(&c, &one, false, &Progress::new(), &status).unwrap();
+    let r = run_campaign(&c, &one, false, false, &Progress::new(), &status).unwrap();
     assert_eq!(status.done(), 4);
     assert_eq!(status.resumed(), 0);
     assert_eq!(r.cases.len(), 4);
@@ -286,7 +286,7 @@ fn small_campaign_end_to_end_resume_refuse_and_plan_equal_one_command() {
     let before = read(&case_file);
     std::fs::remove_file(&case_file).unwrap();
     let status = CampaignStatus::new();
-    run_campaign(&c, &one, false, &Progress::new(), &status).unwrap();
+    run_campaign(&c, &one, false, false, &Progress::new(), &status).unwrap();
     assert_eq!(status.resumed(), 3);
     assert_eq!(status.done(), 4);
     assert_eq!(read(&case_file), before);
@@ -299,6 +299,7 @@ fn small_campaign_end_to_end_resume_refuse_and_plan_equal_one_command() {
     let e = run_campaign(
         &other,
         &one,
+        false,
         false,
         &Progress::new(),
         &CampaignStatus::new(),
@@ -336,7 +337,15 @@ fn small_campaign_end_to_end_resume_refuse_and_plan_equal_one_command() {
     assert!(e.contains("b00-y00-s01"), "{e}");
 
     // Overwrite replaces the folder's campaign.
-    let r2 = run_campaign(&other, &one, true, &Progress::new(), &CampaignStatus::new()).unwrap();
+    let r2 = run_campaign(
+        &other,
+        &one,
+        true,
+        false,
+        &Progress::new(),
+        &CampaignStatus::new(),
+    )
+    .unwrap();
     assert_eq!(r2.campaign_hash, other.hash);
 }
 
@@ -346,7 +355,7 @@ fn a_cancelled_campaign_keeps_nothing_half_written_and_resumes() {
     let dir = TempDir::new("cancel");
     let p = Progress::new();
     p.cancel();
-    let e = run_campaign(&c, &dir.0, false, &p, &CampaignStatus::new()).unwrap_err();
+    let e = run_campaign(&c, &dir.0, false, false, &p, &CampaignStatus::new()).unwrap_err();
     assert_eq!(
         windtrain_core::HasKind::kind(&e),
         windtrain_core::ErrorKind::Cancelled
@@ -413,4 +422,123 @@ fn carrier_torque_is_the_gear_models_and_the_exact_integrator_gives_the_same_cha
     }
     // The LDD holds the counted gear record's time either way.
     assert!((rk4.ldd.total_time_s - ex.ldd.total_time_s).abs() < 1e-9);
+}
+
+/// A fixed RK4 step far above the gear's stability limit (about 1.3e-5 s): the gear stage
+/// refuses it (`StepAboveLimit`, an invalid case of kind Input) when the case runs.
+const UNSTABLE_STEP_S: f64 = 2e-3;
+
+#[test]
+fn failed_cases_are_recorded_the_others_go_on_and_collect_names_them() {
+    let dir = TempDir::new("fail");
+    // 1. Every case fails: each is recorded with its kind and message, none stops the others,
+    //    and the run ends with the list.
+    let mut cfg = CampaignConfig::from_toml(SMALL).unwrap();
+    let mut base = super::config::default_base();
+    base.simulation.output_rate_hz = 50.0;
+    base.wind.grid_ny = 8;
+    base.wind.grid_nz = 8;
+    base.gear_solver.step_s = Some(UNSTABLE_STEP_S);
+    cfg.base = Some(super::config::BaseScenario::Embedded(
+        base.to_value().unwrap(),
+    ));
+    let bad = cfg.resolve(None).unwrap();
+    let all = dir.0.join("all");
+    let status = CampaignStatus::new();
+    let e = run_campaign(&bad, &all, false, false, &Progress::new(), &status).unwrap_err();
+    // The run's error is a failure (exit code 1) whatever its cases' kinds.
+    assert_eq!(
+        windtrain_core::HasKind::kind(&e),
+        windtrain_core::ErrorKind::Failed
+    );
+    let msg = e.to_string();
+    assert!(msg.starts_with("4 of 4 campaign cases failed"), "{msg}");
+    assert_eq!(status.failed(), 4);
+    assert_eq!(status.done(), 0);
+    for c in cases(&bad).unwrap() {
+        assert!(msg.contains(&c.id), "{msg}");
+        let f = super::run::read_failure(&all, &bad.hash, &c).unwrap();
+        assert_eq!(f.kind, windtrain_core::ErrorKind::Input);
+        assert!(f.message.contains("gear stage"), "{}", f.message);
+        assert!(f.message.contains("step"), "{}", f.message);
+    }
+    assert!(
+        collect(&all)
+            .unwrap_err()
+            .to_string()
+            .contains("4 of 4 cases failed")
+    );
+    // Nothing finished: even allow_incomplete has nothing to collect.
+    assert!(super::collect::collect_with(&all, true).is_err());
+
+    // 2. One case file edited to the unstable step (as a scheduler's job would run it): its
+    //    failure is recorded, the others run, collect names it, allow_incomplete collects over
+    //    the rest with the bin's hours on its one finished seed; a rerun retries it.
+    let c = small();
+    let split = dir.0.join("split");
+    let files = plan(&c, &split, false).unwrap();
+    for f in &files {
+        let mut cf = read_case_file(f).unwrap();
+        let broken = cf.case.id == "b00-y00-s01";
+        if broken {
+            cf.scenario.gear_solver.step_s = Some(UNSTABLE_STEP_S);
+        }
+        let r = run_case_into(&cf, &split, false, &Progress::new());
+        assert_eq!(r.is_err(), broken, "{}", cf.case.id);
+    }
+    assert!(split.join("cases/b00-y00-s01.error.json").exists());
+    let e = collect(&split).unwrap_err().to_string();
+    assert!(
+        e.contains("1 of 4 cases failed: b00-y00-s01 (gear stage"),
+        "{e}"
+    );
+    assert!(e.contains("--allow-incomplete"), "{e}");
+    let r = super::collect::collect_with(&split, true).unwrap();
+    let inc = r.incomplete.as_ref().unwrap();
+    assert_eq!(inc.failed.len(), 1);
+    assert!(inc.missing.is_empty());
+    assert_eq!(inc.hours_left_out, 0.0);
+    assert_eq!(r.cases.len(), 3);
+    // Bin 0's hours now sit on its one finished seed; the totals are the bins' hours (a sum of
+    // three terms, each rounded once: 1e-12 relative).
+    let b0 = &r.bins.bins[0];
+    let c0 = r.cases.iter().find(|x| x.case.id == "b00-y00-s00").unwrap();
+    assert!((c0.case.hours - b0.hours).abs() < 1e-12 * b0.hours);
+    let bins_h: f64 = r.bins.bins.iter().map(|b| b.hours).sum();
+    assert!((r.hours_simulated_represent - bins_h).abs() < 1e-12 * bins_h);
+    assert!((r.ldd.total_time_s - 3600.0 * bins_h).abs() < 1e-9 * 3600.0 * bins_h);
+    let html = String::from_utf8(read(&split.join("report.html"))).unwrap();
+    assert!(html.contains("Incomplete campaign"), "report");
+    assert!(html.contains("b00-y00-s01"), "report");
+    // The one command on the same folder keeps the 3 results and retries the failed case.
+    let status = CampaignStatus::new();
+    let r = run_campaign(&c, &split, false, false, &Progress::new(), &status).unwrap();
+    assert_eq!(
+        (status.resumed(), status.done(), status.failed()),
+        (3, 4, 0)
+    );
+    assert!(r.incomplete.is_none());
+    assert!(!split.join("cases/b00-y00-s01.error.json").exists());
+}
+
+#[test]
+fn a_missing_case_is_named_and_allow_incomplete_leaves_out_an_empty_bin() {
+    let c = small();
+    let dir = TempDir::new("missing");
+    let files = plan(&c, &dir.0, false).unwrap();
+    // Only bin 1's two cases run: bin 0 has none.
+    for f in &files[2..] {
+        run_case_into(&read_case_file(f).unwrap(), &dir.0, false, &Progress::new()).unwrap();
+    }
+    let e = collect(&dir.0).unwrap_err().to_string();
+    assert!(
+        e.contains("2 of 4 cases have no result yet (b00-y00-s00, b00-y00-s01)"),
+        "{e}"
+    );
+    let r = super::collect::collect_with(&dir.0, true).unwrap();
+    let inc = r.incomplete.unwrap();
+    assert_eq!(inc.missing, vec!["b00-y00-s00", "b00-y00-s01"]);
+    let b0 = r.bins.bins[0].hours;
+    assert!((inc.hours_left_out - b0).abs() < 1e-12 * b0);
+    assert!(inc.note().contains("left out"), "{}", inc.note());
 }
