@@ -32,23 +32,29 @@ fn resolve(config: &Bound<'_, PyAny>) -> PyResult<ResolvedCampaign> {
 
 /// Run a design-load campaign into the folder `out`: every case in parallel, each written as it
 /// finishes to `out/cases/`; finished cases of the same campaign are kept (resume), a folder of
-/// another campaign is refused unless `overwrite`. Returns the collected results as a dict (the
-/// content of `out/results/campaign_results.json`).
+/// another campaign is refused unless `overwrite`. A failing case is recorded
+/// (`out/cases/<id>.error.json`) and the others run; then the failures raise `SimulationError`
+/// listing them, unless `allow_incomplete` (the results then cover the finished cases and name
+/// the others under `incomplete`). The progress bar counts cases (done / total) and shows the
+/// cases running and the time left. Returns the collected results as a dict (the content of
+/// `out/results/campaign_results.json`).
 #[pyfunction(name = "campaign")]
-#[pyo3(signature = (config, *, out, overwrite = false, n_threads = None, progress = false))]
+#[pyo3(signature = (config, *, out, overwrite = false, allow_incomplete = false, n_threads = None, progress = false))]
 pub fn run_campaign<'py>(
     py: Python<'py>,
     config: &Bound<'py, PyAny>,
     out: PathBuf,
     overwrite: bool,
+    allow_incomplete: bool,
     n_threads: Option<i64>,
     progress: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
     let c = resolve(config)?;
     let threads = runner::threads_arg(n_threads)?;
     let status = CampaignStatus::new();
-    let r = runner::run(py, "campaign", threads, progress, |p| {
-        study_campaign::run_campaign(&c, &out, overwrite, p, &status)
+    let counts = || (status.done() as u64, status.total() as u64, status.detail());
+    let r = runner::run_counted(py, "cases", threads, progress, Some(&counts), |p| {
+        study_campaign::run_campaign(&c, &out, overwrite, allow_incomplete, p, &status)
     })?
     .py_err()?;
     pythonize::pythonize(py, &r).py_err()
@@ -100,17 +106,19 @@ pub fn run_case<'py>(
 
 /// Build the results of the campaign folder `out` from its case results, write
 /// `out/results/*.csv`, `out/results/campaign_results.json` and `out/report.html`; returns the
-/// results as a dict.
+/// results as a dict. Missing or failed cases are a `ConfigError` naming them unless
+/// `allow_incomplete` (then each bin's hours are shared by its finished seeds).
 #[pyfunction]
-#[pyo3(signature = (out, *, n_threads = None))]
+#[pyo3(signature = (out, *, allow_incomplete = false, n_threads = None))]
 pub fn collect<'py>(
     py: Python<'py>,
     out: PathBuf,
+    allow_incomplete: bool,
     n_threads: Option<i64>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let threads = runner::threads_arg(n_threads)?;
     let r = runner::run(py, "collect", threads, false, |_| {
-        study_campaign::collect(&out)
+        study_campaign::collect_with(&out, allow_incomplete)
     })?
     .py_err()?;
     pythonize::pythonize(py, &r).py_err()

@@ -67,7 +67,17 @@ impl<'py> Bar<'py> {
     }
 
     fn update(&mut self, progress: &Progress, finished: bool) -> PyResult<()> {
-        let total = progress.total();
+        self.update_counts(progress.done(), progress.total(), None, finished)
+    }
+
+    /// Show `done` of `total` with an optional text after the bar (tqdm's postfix).
+    fn update_counts(
+        &mut self,
+        done: u64,
+        total: u64,
+        postfix: Option<&str>,
+        finished: bool,
+    ) -> PyResult<()> {
         if self.bar.is_none() {
             if total == 0 && !finished {
                 return Ok(());
@@ -86,7 +96,9 @@ impl<'py> Bar<'py> {
             self.shown_total = total;
             bar.call_method0("refresh")?;
         }
-        let done = progress.done();
+        if let Some(text) = postfix {
+            bar.call_method1("set_postfix_str", (text, false))?;
+        }
         if done > self.shown_done {
             bar.call_method1("update", (done - self.shown_done,))?;
             self.shown_done = done;
@@ -112,6 +124,26 @@ pub fn run<R, F>(
     label: &str,
     n_threads: Option<usize>,
     show_progress: bool,
+    work: F,
+) -> PyResult<R>
+where
+    F: FnOnce(&Progress) -> R + Send,
+    R: Send,
+{
+    run_counted(py, label, n_threads, show_progress, None, work)
+}
+
+/// What a bar shows instead of the `Progress` step counts: `(done, total, text after the bar)`,
+/// read on the calling thread at every poll (e.g. a campaign's cases).
+pub type Counts<'a> = &'a (dyn Fn() -> (u64, u64, String) + Sync);
+
+/// [`run`] with the bar fed by `counts` when given (else by the `Progress` step counts).
+pub fn run_counted<R, F>(
+    py: Python<'_>,
+    label: &str,
+    n_threads: Option<usize>,
+    show_progress: bool,
+    counts: Option<Counts<'_>>,
     work: F,
 ) -> PyResult<R>
 where
@@ -147,9 +179,14 @@ where
                 (f, rx)
             });
             rx = back;
-            if let Some(b) = bar.as_mut()
-                && let Err(e) = b.update(progress, finished)
-            {
+            let drawn = bar.as_mut().map(|b| match counts {
+                Some(c) => {
+                    let (done, total, text) = c();
+                    b.update_counts(done, total, Some(&text), finished)
+                }
+                None => b.update(progress, finished),
+            });
+            if let Some(Err(e)) = drawn {
                 // A broken bar must not lose the computation: stop drawing, keep going.
                 e.print(py);
                 bar = None;

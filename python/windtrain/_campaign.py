@@ -62,6 +62,20 @@ class CampaignResults(Mapping[str, Any]):
         )
 
     @property
+    def incomplete(self) -> dict[str, Any] | None:
+        """``None`` for a complete campaign; collected with ``allow_incomplete=True`` over a
+        folder with missing or failed cases: ``{"missing": [ids], "failed": [(id, message)],
+        "hours_left_out": h}`` (each bin's hours are shared by its finished seeds)."""
+        inc = self._data.get("incomplete")
+        return None if inc is None else dict(inc)
+
+    @property
+    def failed(self) -> list[tuple[str, str]]:
+        """The failed cases as ``(id, message)`` (empty for a complete campaign)."""
+        inc = self._data.get("incomplete")
+        return [] if inc is None else [(str(i), str(m)) for i, m in inc["failed"]]
+
+    @property
     def campaign_hash(self) -> str:
         """Hash of the resolved campaign (16 hex digits)."""
         return str(self._data["campaign_hash"])
@@ -177,17 +191,27 @@ def campaign(
     *,
     out: PathLike,
     overwrite: bool = False,
+    allow_incomplete: bool = False,
     n_threads: int | None = None,
     progress: bool = False,
 ) -> CampaignResults:
     """Run a design-load campaign into ``out`` (cases in parallel, resumable) and collect it.
 
     ``config`` is a campaign file (TOML or JSON) or a dict of its fields. A folder of another
-    campaign is refused (``ConfigError``) unless ``overwrite=True``.
+    campaign is refused (``ConfigError``) unless ``overwrite=True``. A case that fails is
+    recorded (``out/cases/<id>.error.json``) and the others run; then ``SimulationError`` lists
+    the failures, or with ``allow_incomplete=True`` the results cover the finished cases
+    (``.failed``, ``.incomplete``). Calling again retries the failed cases. ``progress=True``
+    shows cases done / total, the cases running and the time left.
     """
     return CampaignResults(
         _native.campaign(
-            config, out=out, overwrite=overwrite, n_threads=n_threads, progress=progress
+            config,
+            out=out,
+            overwrite=overwrite,
+            allow_incomplete=allow_incomplete,
+            n_threads=n_threads,
+            progress=progress,
         )
     )
 
@@ -213,6 +237,13 @@ def run_case(
     )
 
 
-def collect(out: PathLike, *, n_threads: int | None = None) -> CampaignResults:
-    """Build the results, CSV/JSON tables and report.html of the campaign folder ``out``."""
-    return CampaignResults(_native.collect(out, n_threads=n_threads))
+def collect(
+    out: PathLike, *, allow_incomplete: bool = False, n_threads: int | None = None
+) -> CampaignResults:
+    """Build the results, CSV/JSON tables and report.html of the campaign folder ``out``.
+
+    Missing or failed cases are a ``ConfigError`` naming them, unless ``allow_incomplete=True``
+    (each bin's hours are then shared by its finished seeds; see ``.incomplete``)."""
+    return CampaignResults(
+        _native.collect(out, allow_incomplete=allow_incomplete, n_threads=n_threads)
+    )

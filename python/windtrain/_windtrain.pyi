@@ -1319,6 +1319,7 @@ def campaign(
     *,
     out: str | os.PathLike[str],
     overwrite: bool = False,
+    allow_incomplete: bool = False,
     n_threads: int | None = None,
     progress: bool = False,
 ) -> dict[str, Any]: ...
@@ -1333,4 +1334,6 @@ def run_case(
     n_threads: int | None = None,
     progress: bool = False,
 ) -> dict[str, Any]: ...
-def collect(out: str | os.PathLike[str], *, n_threads: int | None = None) -> dict[str, Any]: ...
+def collect(
+    out: str | os.PathLike[str], *, allow_incomplete: bool = False, n_threads: int | None = None
+) -> dict[str, Any]: ...
