@@ -134,7 +134,9 @@ fn summary_text(dir: &Path, r: &CampaignResults, extra: &str) -> String {
         .lifetime_del
         .iter()
         .filter(|d| d.wohler_exponent == 4.0 || d.wohler_exponent == 10.0)
-        .filter(|d| ["hub_torque", "thrust", "carrier_torque"].contains(&d.channel.as_str()))
+        .filter(|d| {
+            ["hub_torque", "thrust", "carrier_torque", "root_flap_1"].contains(&d.channel.as_str())
+        })
     {
         s.push_str(&format!(
             "  lifetime DEL {} (m = {}): {:.4e} {}\n",

@@ -372,6 +372,16 @@ pub fn run_case(
     for (b, x) in ts.blade_thrust_n.iter().enumerate() {
         ch.push((format!("blade{}_thrust", b + 1), "N", cut(x), true));
     }
+    // Aerodynamic blade root bending moments in the coned frame (OpenFAST RootMyc / RootMxc),
+    // named as pCrunch / MLife users expect.
+    for (tag, m) in [
+        ("root_flap", &ts.blade_root_flap_moment_n_m),
+        ("root_edge", &ts.blade_root_edge_moment_n_m),
+    ] {
+        for (b, x) in m.iter().enumerate().filter(|(_, x)| x.len() == n_aero) {
+            ch.push((format!("{tag}_{}", b + 1), "N m", cut(x), true));
+        }
+    }
     if ts.hub_moment_y_n_m.len() == n_aero {
         ch.push((
             "hub_moment_y".into(),

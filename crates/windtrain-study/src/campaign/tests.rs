@@ -542,3 +542,43 @@ fn a_missing_case_is_named_and_allow_incomplete_leaves_out_an_empty_bin() {
     assert!((inc.hours_left_out - b0).abs() < 1e-12 * b0);
     assert!(inc.note().contains("left out"), "{}", inc.note());
 }
+
+#[test]
+fn blade_root_moments_have_statistics_and_dels_per_blade() {
+    let c = small();
+    let f = &case_files(&c).unwrap()[0];
+    let (r, _) = run_case(f, &Progress::new()).unwrap();
+    for b in 1..=3 {
+        for tag in ["root_flap", "root_edge"] {
+            let name = format!("{tag}_{b}");
+            let st = stat(&r, &name);
+            assert_eq!(st.unit, "N m");
+            let fa = fat(&r, &name);
+            assert!(fa.del.iter().all(|d| d.del > 0.0), "{name}");
+        }
+        // Signs and arms: thrust bends the blade downwind (flap > 0); the edge moment about the
+        // root, sum w Ft (r - r_root), is below the blade's torque about the hub centre,
+        // sum w Ft r, by r_root times the in-plane force (a few % for the paper's hub).
+        let flap = stat(&r, &format!("root_flap_{b}")).mean;
+        let edge = stat(&r, &format!("root_edge_{b}")).mean;
+        let torque = stat(&r, &format!("blade{b}_torque")).mean;
+        assert!(flap > 0.0, "{flap}");
+        assert!(edge > 0.5 * torque && edge < torque, "{edge} vs {torque}");
+    }
+    // In the lifetime DELs (and so in the report's DEL table).
+    let dir = TempDir::new("rootm");
+    let res = run_campaign(
+        &c,
+        &dir.0,
+        false,
+        false,
+        &Progress::new(),
+        &CampaignStatus::new(),
+    )
+    .unwrap();
+    for n in ["root_flap_1", "root_flap_3", "root_edge_2"] {
+        assert!(res.lifetime_del.iter().any(|d| d.channel == n), "{n}");
+    }
+    let html = String::from_utf8(read(&dir.0.join("report.html"))).unwrap();
+    assert!(html.contains("root_flap_2"));
+}
