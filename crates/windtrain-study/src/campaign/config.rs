@@ -151,7 +151,8 @@ pub struct CampaignConfig {
     /// `simulation.transient_s`).
     pub transient_s: Option<f64>,
     /// Yaw misalignments, deg (each bin and seed is run at each; the lifetime hours are shared
-    /// equally). Only 0 is accepted until the rotor stage models yaw.
+    /// equally), within +-45 deg (the rotor stage's skewed-wake model); IEC DLC 1.2 is commonly
+    /// run at [-8, 0, 8]. Each case sets the rotor stage's `aero.yaw_misalignment_rad`.
     pub yaw_misalignment_deg: Vec<f64>,
     /// Wind class, turbulence category, speed distribution, bins, lifetime.
     pub climate: ClimateConfig,
@@ -203,12 +204,12 @@ impl Validate for CampaignConfig {
         }
         for (i, y) in self.yaw_misalignment_deg.iter().enumerate() {
             let name = format!("yaw_misalignment_deg[{i}]");
-            in_range(&name, *y, -180.0, 180.0, "deg")?;
-            if *y != 0.0 {
+            in_range(&name, *y, -45.0, 45.0, "deg")?;
+            if self.yaw_misalignment_deg[..i].contains(y) {
                 return Err(ConfigError::out_of_range(
                     &name,
                     y,
-                    "0 (the rotor stage does not model yaw misalignment yet)",
+                    "an angle not already in the list",
                 ));
             }
         }
@@ -277,6 +278,12 @@ impl CampaignConfig {
             }
         };
         base.validate().map_err(|e| e.prefixed("base"))?;
+        if base.aero.yaw_misalignment_rad != 0.0 {
+            return Err(ConfigError::inconsistent(
+                &["base.aero.yaw_misalignment_rad", "yaw_misalignment_deg"],
+                "the campaign sets each case's yaw: give the angles in yaw_misalignment_deg and leave the base's at 0",
+            ));
+        }
         if !base.study.sweep.is_empty() {
             return Err(ConfigError::inconsistent(
                 &["base.study.sweep"],

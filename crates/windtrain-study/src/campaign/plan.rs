@@ -3,7 +3,8 @@
 //! DLC 1.2 runs every wind-speed bin of the climate ([`crate::climate::ClimateConfig::bins`]) at
 //! its centre speed, with the normal turbulence model's sigma_1 = I_ref (0.75 V + 5.6 m/s) as the
 //! longitudinal turbulence intensity sigma_1 / V (IEC 61400-1 Ed. 3 section 6.3.1.3), at each
-//! yaw misalignment, for `seeds_per_bin` turbulence seeds. The case id is
+//! yaw misalignment (set as the rotor stage's `aero.yaw_misalignment_rad`), for `seeds_per_bin`
+//! turbulence seeds. The case id is
 //! `b{bin:02}-y{yaw:02}-s{seed:02}` (0-based indices), so it sorts in bin order.
 //!
 //! Each case's turbulence seed is a hash of the campaign seed and the case id (SplitMix64 of
@@ -142,8 +143,8 @@ pub fn cases(c: &ResolvedCampaign) -> Result<Vec<CaseSpec>, StudyError> {
     Ok(out)
 }
 
-/// The scenario of `case`: the base with the case's speed, turbulence intensity, seed and the
-/// campaign's duration and transient.
+/// The scenario of `case`: the base with the case's speed, turbulence intensity, seed, yaw
+/// misalignment (`aero.yaw_misalignment_rad`) and the campaign's duration and transient.
 pub fn case_scenario(c: &ResolvedCampaign, case: &CaseSpec) -> Result<Scenario, StudyError> {
     let mut s = c.base.clone();
     s.simulation.duration_s = c.config.duration_s;
@@ -155,6 +156,7 @@ pub fn case_scenario(c: &ResolvedCampaign, case: &CaseSpec) -> Result<Scenario, 
     s.wind.turbulence_level = TurbulenceLevel::Intensity {
         turbulence_intensity: case.turbulence_intensity,
     };
+    s.aero.yaw_misalignment_rad = case.yaw_misalignment_deg.to_radians();
     s.validate()
         .map_err(|e| e.prefixed(&format!("case {}", case.id)))?;
     Ok(s)

@@ -134,7 +134,15 @@ fn bad_fields_are_named() {
     for (text, field) in [
         ("seeds_per_bin = 0", "seeds_per_bin"),
         ("duration_s = 0.0", "duration_s"),
-        ("yaw_misalignment_deg = [8.0]", "yaw_misalignment_deg[0]"),
+        ("yaw_misalignment_deg = [50.0]", "yaw_misalignment_deg[0]"),
+        (
+            "yaw_misalignment_deg = [8.0, 8.0]",
+            "yaw_misalignment_deg[1]",
+        ),
+        (
+            "[base.aero]\nyaw_misalignment_rad = 0.1",
+            "base.aero.yaw_misalignment_rad",
+        ),
         ("[climate]\nbin_width_m_s = 0.0", "climate.bin_width_m_s"),
         ("[fatigue]\ntorque_bins = 0", "fatigue.torque_bins"),
         ("[base.wind]\ngrid_ny = 1", "base"),
@@ -581,4 +589,43 @@ fn blade_root_moments_have_statistics_and_dels_per_blade() {
     }
     let html = String::from_utf8(read(&dir.0.join("report.html"))).unwrap();
     assert!(html.contains("root_flap_2"));
+}
+
+#[test]
+fn yaw_angles_are_a_case_dimension_with_equal_hours_and_set_the_rotor_yaw() {
+    let mut cfg = CampaignConfig::from_toml(SMALL).unwrap();
+    cfg.yaw_misalignment_deg = vec![-8.0, 0.0, 8.0];
+    cfg.seeds_per_bin = 1;
+    let c = cfg.resolve(None).unwrap();
+    let files = case_files(&c).unwrap();
+    let ids: Vec<&str> = files.iter().map(|f| f.case.id.as_str()).collect();
+    assert_eq!(
+        ids,
+        [
+            "b00-y00-s00",
+            "b00-y01-s00",
+            "b00-y02-s00",
+            "b01-y00-s00",
+            "b01-y01-s00",
+            "b01-y02-s00"
+        ]
+    );
+    let bins = super::plan::bins(&c).unwrap();
+    for f in &files {
+        let bin_h = bins.bins[f.case.bin].hours;
+        // A third of the bin's hours each (one rounding).
+        assert!((f.case.hours - bin_h / 3.0).abs() < 1e-12 * bin_h);
+        let want = f.case.yaw_misalignment_deg.to_radians();
+        assert_eq!(f.scenario.aero.yaw_misalignment_rad, want);
+    }
+    // The same turbulence at 0 and 8 deg in the below-rated bin (10 m/s, fine pitch): the yawed
+    // rotor makes less power, about cos^p(8 deg) with p = 2.7 (aero stage tests: 2.65-2.71),
+    // i.e. 0.974; turbulence and the 1P variation of the yawed inflow widen that to 0.93..1.0.
+    let mut yawed = files[2].clone();
+    yawed.scenario.simulation.seed = files[1].scenario.simulation.seed;
+    let (r0, _) = run_case(&files[1], &Progress::new()).unwrap();
+    let (r8, _) = run_case(&yawed, &Progress::new()).unwrap();
+    let ratio = stat(&r8, "aero_power").mean / stat(&r0, "aero_power").mean;
+    eprintln!("power ratio 8 deg / 0 deg: {ratio}");
+    assert!((0.93..1.0).contains(&ratio), "{ratio}");
 }
