@@ -17,17 +17,30 @@ cd "$(dirname "$0")/.."
 
 start=$(date +%s)
 times_file=$(mktemp)
-trap 'rm -f "$times_file"' EXIT
+cpu_file=$(mktemp)
+trap 'rm -f "$times_file" "$cpu_file"' EXIT
 
-# step NAME COMMAND...: run a step, print its name first and its time after.
+# cpu_seconds: the CPU seconds (user + system) of this shell's finished children, from the output
+# of `times` in "$cpu_file". `times` itself must run in this shell (in a $(...) subshell it would
+# see only that subshell's children), hence the file.
+cpu_seconds() {
+  awk 'NR == 2 { split($1, u, "m"); split($2, s, "m"); printf "%d", u[1] * 60 + u[2] + s[1] * 60 + s[2] }' "$cpu_file"
+}
+
+# step NAME COMMAND...: run a step, print its name first and its wall and CPU time after (on a
+# loaded machine the CPU time is the figure to compare).
 step() {
   local name=$1
   shift
   printf '\n==> %s\n' "$name"
-  local t0
+  local t0 c0 c1
   t0=$(date +%s)
+  times > "$cpu_file"
+  c0=$(cpu_seconds)
   "$@"
-  printf '%-60s %5d s\n' "$name" $(( $(date +%s) - t0 )) >> "$times_file"
+  times > "$cpu_file"
+  c1=$(cpu_seconds)
+  printf '%-60s %5d s wall %6d s cpu\n' "$name" $(( $(date +%s) - t0 )) $(( c1 - c0 )) >> "$times_file"
 }
 
 wants() { [[ -z ${WINDTRAIN_CI_ONLY:-} || ",${WINDTRAIN_CI_ONLY}," == *",$1,"* ]]; }
