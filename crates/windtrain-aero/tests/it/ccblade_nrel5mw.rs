@@ -7,7 +7,7 @@
 
 use windtrain_aero::{OperatingPoint, Turbine, steady_point};
 
-const REF_JSON: &str = include_str!("../../../scripts/peers/aero/ccblade_reference.json");
+const REF_JSON: &str = include_str!("../../../../scripts/peers/aero/ccblade_reference.json");
 
 fn ccblade_setup() -> Turbine {
     let mut t = Turbine::nrel5mw().unwrap();
@@ -71,7 +71,7 @@ fn cp_ct_cq_match_ccblade() {
     }
 }
 
-const PAPER_JSON: &str = include_str!("../../../scripts/peers/aero/ccblade_paper.json");
+const PAPER_JSON: &str = include_str!("../../../../scripts/peers/aero/ccblade_paper.json");
 
 #[test]
 fn paper_rotor_matches_ccblade() {

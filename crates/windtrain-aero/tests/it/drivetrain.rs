@@ -7,9 +7,9 @@ use windtrain_aero::discon::Discon;
 use windtrain_aero::turbine::NREL5MW_BLADE_INERTIA_KG_M2;
 use windtrain_aero::{Drivetrain, DrivetrainConfig, Turbine, TurbineConfig};
 
-const BLADE: &str = include_str!("../../../data/turbines/nrel5mw/NRELOffshrBsline5MW_Blade.dat");
+const BLADE: &str = include_str!("../../../../data/turbines/nrel5mw/NRELOffshrBsline5MW_Blade.dat");
 const ELASTODYN: &str =
-    include_str!("../../../data/turbines/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat");
+    include_str!("../../../../data/turbines/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat");
 
 fn value(text: &str, key: &str) -> f64 {
     text.lines()

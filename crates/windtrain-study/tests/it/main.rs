@@ -1,0 +1,13 @@
+//! The integration tests of `windtrain-study` in one test binary, `it` (one binary per file
+//! would each be linked against the whole dependency tree). Each file of this folder is a module,
+//! so a test is named `FILE::test_name`: `cargo test -p windtrain-study --test it FILE::` runs
+//! one file. A new test file goes in this folder with a `mod` line below.
+
+mod aero_chain;
+mod analyses;
+mod calibrate;
+mod end_to_end;
+mod exact_gear;
+mod frontends;
+mod paper_summary;
+mod wind_fit;
