@@ -4,8 +4,8 @@
 #           warnings as errors; the unused-dependency check (scripts/ci/unused_deps.py)
 #   rust:   cargo test (numerics built optimised, see [profile.test])
 #   bench:  every criterion bench run once in its test mode (short fields), built in the test
-#           profile by `cargo test --benches` so it reuses the rust group's artifacts instead of
-#           a second, thin-LTO build of the workspace (255 s of a 1165 s run on a fresh clone)
+#           profile with the rust group's feature resolution (`cargo test --workspace --bench
+#           '*'`), so it compiles only the four bench binaries
 #   python: the module built by maturin into a local virtual environment (.venv) with its test
 #           dependencies, pytest, and mypy's stubtest
 # Each step's wall time is printed at the end. On a machine with 4 or more cores (or with
@@ -59,9 +59,14 @@ rust() {
 }
 
 bench() {
-  # WINDTRAIN_BENCH_QUICK=1 skips the 600 s wind fields.
+  # WINDTRAIN_BENCH_QUICK=1 skips the 600 s wind fields. --workspace resolves the dependencies'
+  # features as the rust group did, so only the bench binaries are compiled here: the plain
+  # `cargo test --benches` resolved the default members alone, which changed the features of
+  # matrixmultiply, once_cell and syn and so rebuilt nalgebra, serde and the whole workspace
+  # (most of the bench group's 169 s; running the benches themselves takes about 6 s of CPU).
+  # --bench '*' runs the bench targets only, not the library tests again.
   step "bench: every criterion bench once (--test)" \
-    env WINDTRAIN_BENCH_QUICK=1 cargo test --benches --quiet
+    env WINDTRAIN_BENCH_QUICK=1 cargo test --workspace --bench '*' --quiet
 }
 
 python_group() {
