@@ -4,8 +4,8 @@
 #           warnings as errors; the unused-dependency check (scripts/ci/unused_deps.py)
 #   rust:   cargo test (numerics built optimised, see [profile.test])
 #   bench:  every criterion bench run once in its test mode (short fields), built in the test
-#           profile by `cargo test --benches` so it reuses the rust group's artifacts instead of
-#           a second, thin-LTO build of the workspace (255 s of a 1165 s run on a fresh clone)
+#           profile with the rust group's feature resolution (`cargo test --workspace --bench
+#           '*'`), so it compiles only the four bench binaries
 #   python: the module built by maturin into a local virtual environment (.venv) with its test
 #           dependencies, pytest, and mypy's stubtest
 # Each step's wall time is printed at the end. On a machine with 4 or more cores (or with
@@ -17,17 +17,30 @@ cd "$(dirname "$0")/.."
 
 start=$(date +%s)
 times_file=$(mktemp)
-trap 'rm -f "$times_file"' EXIT
+cpu_file=$(mktemp)
+trap 'rm -f "$times_file" "$cpu_file"' EXIT
 
-# step NAME COMMAND...: run a step, print its name first and its time after.
+# cpu_seconds: the CPU seconds (user + system) of this shell's finished children, from the output
+# of `times` in "$cpu_file". `times` itself must run in this shell (in a $(...) subshell it would
+# see only that subshell's children), hence the file.
+cpu_seconds() {
+  awk 'NR == 2 { split($1, u, "m"); split($2, s, "m"); printf "%d", u[1] * 60 + u[2] + s[1] * 60 + s[2] }' "$cpu_file"
+}
+
+# step NAME COMMAND...: run a step, print its name first and its wall and CPU time after (on a
+# loaded machine the CPU time is the figure to compare).
 step() {
   local name=$1
   shift
   printf '\n==> %s\n' "$name"
-  local t0
+  local t0 c0 c1
   t0=$(date +%s)
+  times > "$cpu_file"
+  c0=$(cpu_seconds)
   "$@"
-  printf '%-60s %5d s\n' "$name" $(( $(date +%s) - t0 )) >> "$times_file"
+  times > "$cpu_file"
+  c1=$(cpu_seconds)
+  printf '%-60s %5d s wall %6d s cpu\n' "$name" $(( $(date +%s) - t0 )) $(( c1 - c0 )) >> "$times_file"
 }
 
 wants() { [[ -z ${WINDTRAIN_CI_ONLY:-} || ",${WINDTRAIN_CI_ONLY}," == *",$1,"* ]]; }
@@ -46,9 +59,14 @@ rust() {
 }
 
 bench() {
-  # WINDTRAIN_BENCH_QUICK=1 skips the 600 s wind fields.
+  # WINDTRAIN_BENCH_QUICK=1 skips the 600 s wind fields. --workspace resolves the dependencies'
+  # features as the rust group did, so only the bench binaries are compiled here: the plain
+  # `cargo test --benches` resolved the default members alone, which changed the features of
+  # matrixmultiply, once_cell and syn and so rebuilt nalgebra, serde and the whole workspace
+  # (most of the bench group's 169 s; running the benches themselves takes about 6 s of CPU).
+  # --bench '*' runs the bench targets only, not the library tests again.
   step "bench: every criterion bench once (--test)" \
-    env WINDTRAIN_BENCH_QUICK=1 cargo test --benches --quiet
+    env WINDTRAIN_BENCH_QUICK=1 cargo test --workspace --bench '*' --quiet
 }
 
 python_group() {
