@@ -4,6 +4,7 @@
 //! one file. A new test file goes in this folder with a `mod` line below.
 
 mod bad_input;
+mod cancel_stride;
 mod ccblade_nrel5mw;
 mod control;
 mod drivetrain;
@@ -12,5 +13,7 @@ mod fingerprint;
 mod hostile_files;
 mod no_alloc;
 mod physics;
+mod root_moments;
 mod wind_field;
 mod wind_fit;
+mod yaw;

@@ -4,10 +4,15 @@
 //! one file. A new test file goes in this folder with a `mod` line below.
 
 mod aero_cli;
+mod aero_yaw_cli;
 mod campaign_cli;
+mod campaign_failures;
 mod cli_config;
+mod determinism;
+mod fault_injection;
 mod frontends_cli;
 mod gear_cli;
 mod probes_cli;
+mod relative_paths;
 mod study_cli;
 mod wind_cli;

@@ -4,8 +4,10 @@
 //! one file. A new test file goes in this folder with a `mod` line below.
 
 mod bounds;
+mod carrier_torque;
 mod error_sources;
 mod exact_discretisation;
 mod gear_nonlinear;
 mod gear_physics;
 mod load_sharing;
+mod modes_conditioning;

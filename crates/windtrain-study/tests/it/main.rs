@@ -10,4 +10,5 @@ mod end_to_end;
 mod exact_gear;
 mod frontends;
 mod paper_summary;
+mod properties;
 mod wind_fit;

@@ -3,6 +3,7 @@
 //! so a test is named `FILE::test_name`: `cargo test -p windtrain-wind --test it FILE::` runs
 //! one file. A new test file goes in this folder with a `mod` line below.
 
+mod cancel_stride;
 mod files;
 mod paths;
 mod scaling;
