@@ -396,13 +396,35 @@ pub struct KGammaBin {
     pub k_gamma_mean: Option<f64>,
     /// Largest max_j F_j / mean_j F_j in the bin; `None` for an empty bin.
     pub k_gamma_max: Option<f64>,
-    /// Whether `k_gamma_max` exceeds the standard's value (`None` without one or when empty).
+    /// Whether `k_gamma_max` exceeds the standard's value (`None` without one, when empty, or
+    /// for a bin that is not [`assessed`](KGammaBin::assessed)).
     pub exceeds_standard: Option<bool>,
     /// Mean load of each planet over the bin's samples, N (empty for an empty bin).
     pub planet_mean_load_n: Vec<f64>,
     /// K_gamma of the bin-mean loads, max_j mean(F_j) / mean_j mean(F_j): the measurement form
     /// that averages the dynamics out (NREL GRC style); `None` for an empty bin.
     pub k_gamma_of_means: Option<f64>,
+}
+
+impl KGammaBin {
+    /// Whether the bin lies wholly at positive carrier torque, so that its K_gamma is a
+    /// load-sharing figure to compare with the standard. A bin that reaches zero torque holds
+    /// samples whose mean planet load tends to zero, where max/mean grows without bound (a
+    /// campaign's lowest bin gave 1076 from samples near a torque reversal); its values are still
+    /// reported, but it is not compared with the standard nor counted in the overall maximum.
+    pub fn assessed(&self) -> bool {
+        self.lower_n_m > 0.0
+    }
+}
+
+/// The largest `k_gamma_max` of the assessed bins ([`KGammaBin::assessed`]).
+fn assessed_max(bins: &[KGammaBin]) -> Option<f64> {
+    bins.iter()
+        .filter(|b| b.assessed())
+        .filter_map(|b| b.k_gamma_max)
+        .fold(None, |acc: Option<f64>, v| {
+            Some(acc.map_or(v, |a| a.max(v)))
+        })
 }
 
 /// max_j m_j / mean_j m_j of the planet mean loads `m` (`None` if empty or not positive).
@@ -424,7 +446,8 @@ pub struct KGammaByTorque {
     pub standard_k_gamma: Option<f64>,
     /// The bins, lowest torque first.
     pub bins: Vec<KGammaBin>,
-    /// Largest K_gamma over all binned samples (`None` if no sample was used).
+    /// Largest K_gamma over the samples of the assessed bins, those wholly at positive torque
+    /// ([`KGammaBin::assessed`]; `None` if no such sample was used).
     pub k_gamma_max: Option<f64>,
     /// Samples left out: mean planet load not positive, or torque outside the edges.
     pub skipped_samples: usize,
@@ -522,7 +545,7 @@ pub fn k_gamma_by_torque(
                 samples: count[b],
                 k_gamma_mean: used.then(|| sum[b] / count[b] as f64),
                 k_gamma_max: used.then_some(max[b]),
-                exceeds_standard: if used {
+                exceeds_standard: if used && edges[b] > 0.0 {
                     standard.map(|s| max[b] > s)
                 } else {
                     None
@@ -530,12 +553,7 @@ pub fn k_gamma_by_torque(
             }
         })
         .collect();
-    let overall = bins_out
-        .iter()
-        .filter_map(|b| b.k_gamma_max)
-        .fold(None, |acc: Option<f64>, v| {
-            Some(acc.map_or(v, |a| a.max(v)))
-        });
+    let overall = assessed_max(&bins_out);
     Ok(KGammaByTorque {
         n_planets,
         standard_k_gamma: standard,
@@ -699,17 +717,11 @@ pub fn merge_k_gamma(parts: &[KGammaByTorque]) -> Result<KGammaByTorque, StudyEr
             a.k_gamma_of_means = ratio_of_means(&a.planet_mean_load_n);
             a.samples = n;
             a.exceeds_standard = match (a.k_gamma_max, out.standard_k_gamma) {
-                (Some(m), Some(s)) => Some(m > s),
+                (Some(m), Some(s)) if a.assessed() => Some(m > s),
                 _ => None,
             };
         }
     }
-    out.k_gamma_max = out
-        .bins
-        .iter()
-        .filter_map(|b| b.k_gamma_max)
-        .fold(None, |acc: Option<f64>, v| {
-            Some(acc.map_or(v, |a| a.max(v)))
-        });
+    out.k_gamma_max = assessed_max(&out.bins);
     Ok(out)
 }

@@ -406,6 +406,28 @@ fn k_gamma_is_one_for_equal_planets_and_the_peak_ratio_otherwise() {
     assert_eq!(standard_k_gamma(4), Some(1.25));
     assert_eq!(standard_k_gamma(7), Some(1.47));
     assert_eq!(standard_k_gamma(2), None);
+    // A bin reaching zero torque is reported but not assessed: near a torque reversal the mean
+    // planet load tends to zero and max/mean is unbounded (here 0.9 : 0.05 : 0.05 of a small
+    // total gives 2.7 in the bin at [-1, 1] N m), so neither the standard comparison nor the
+    // overall maximum may use it; the positive bin (K = 1) sets the maximum.
+    let t = [-0.5, 0.5, 5.0, 6.0];
+    let f = vec![
+        vec![0.9, 0.9, 1.0, 1.0],
+        vec![0.05, 0.05, 1.0, 1.0],
+        vec![0.05, 0.05, 1.0, 1.0],
+    ];
+    let edges = TorqueBins::Edges {
+        edges_n_m: vec![-1.0, 1.0, 10.0],
+    };
+    let k = k_gamma_by_torque(&t, &f, &edges).unwrap();
+    assert!(!k.bins[0].assessed() && k.bins[1].assessed());
+    assert!((k.bins[0].k_gamma_max.unwrap() - 2.7).abs() < 1e-12);
+    assert_eq!(k.bins[0].exceeds_standard, None);
+    assert_eq!(k.bins[1].exceeds_standard, Some(false));
+    assert!((k.k_gamma_max.unwrap() - 1.0).abs() < 1e-15);
+    let merged = merge_k_gamma(&[k.clone(), k]).unwrap();
+    assert_eq!(merged.bins[0].exceeds_standard, None);
+    assert!((merged.k_gamma_max.unwrap() - 1.0).abs() < 1e-15);
     let zero = vec![vec![0.0; 3]; 3];
     let k = k_gamma_by_torque(&[1.0, 2.0, 3.0], &zero, &TorqueBins::default()).unwrap();
     assert_eq!(k.skipped_samples, 3);
