@@ -8,6 +8,8 @@
 #           '*'`), so it compiles only the four bench binaries
 #   python: the module built by maturin into a local virtual environment (.venv) with its test
 #           dependencies, pytest, and mypy's stubtest
+#   probes: the reliability review's probes (scripts/probes/run_probes.py, CLI and Python), all
+#           of which must be good; needs the python group's .venv
 # Each step's wall time is printed at the end. On a machine with 4 or more cores (or with
 # WINDTRAIN_CI_PARALLEL=1) the python group runs beside the rust and bench groups, with its own
 # cargo target folder so the two builds do not wait on one lock; on 2 cores they run one after the
@@ -81,6 +83,18 @@ python_group() {
     '.venv/bin/python -m mypy.stubtest windtrain._windtrain --ignore-missing-stub --allowlist python/tools/stubtest_allowlist.txt 2>&1 | tail -n 20; exit "${PIPESTATUS[0]}"'
 }
 
+# The reliability review's probes (scripts/probes/probes.toml, CLI and Python) against the
+# test-profile binary the rust group built for its CLI tests (target/debug/windtrain; built the
+# same way here if missing: `cargo build -p windtrain-cli` would resolve other features and
+# rebuild) and the module the python group installed: every probe must be good (about 20 s).
+probes() {
+  if [ ! -x target/debug/windtrain ]; then
+    step "probes: build the CLI as the rust group does" cargo test --workspace --no-run --quiet
+  fi
+  step "probes: the reliability review's probes, all good" \
+    .venv/bin/python scripts/probes/run_probes.py --bin target/debug/windtrain --python .venv/bin/python
+}
+
 parallel=${WINDTRAIN_CI_PARALLEL:-}
 if [[ -z $parallel ]]; then
   if [ "$(nproc)" -ge 4 ]; then parallel=1; else parallel=0; fi
@@ -104,6 +118,8 @@ else
   wants bench && bench
   wants python && python_group
 fi
+
+wants probes && [ -x .venv/bin/python ] && probes
 
 echo
 echo "step times:"
