@@ -169,6 +169,13 @@ def make_fixtures(work: Path, binary: str) -> None:
         f"r_m = {r}\nchord_m = {[3.0 - 2.0 * i / 11 for i in range(12)]}\n"
         f"twist_deg = {[10.0 - 10.0 * i / 11 for i in range(12)]}\n"
         f"polar = {[0] * 4 + [1] * 4 + [2] * 4}\n")
+    # A turbine whose hub is lower than its rotor radius (TT01) and one whose tip lies inside its
+    # hub (TT04), beside the same polars.
+    body = (tt / "ok.toml").read_text()
+    (tt / "low.toml").write_text(body.replace("hub_height_m = 83.0", "hub_height_m = 30.0"))
+    (tt / "tip.toml").write_text(body.replace("tip_radius_m = 38.75", "tip_radius_m = 1.0"))
+    # A headerless torque CSV whose first row quotes its number (TQ3).
+    (work / "tq_quoted.csv").write_text('0,"1.3e6"\n1,1.3e6\n')
     (work / "sub" / "scenario.toml").write_text(
         '[turbine]\nkind = "tt/ok.toml"\n[simulation]\nduration_s = 3.0\ntransient_s = 1.0\n'
         '[wind]\ngrid_ny = 8\ngrid_nz = 8\n')

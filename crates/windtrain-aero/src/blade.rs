@@ -41,6 +41,13 @@ impl Blade {
     /// inside (`hub_radius_m`, `tip_radius_m`).
     pub fn validate(&self, hub_radius_m: f64, tip_radius_m: f64) -> Result<(), AeroError> {
         let n = self.r_m.len();
+        // The radii first: with the tip inside the hub every element would be reported as
+        // misplaced, or the blade as empty, which hides the real mistake (review row TT04).
+        if hub_radius_m.partial_cmp(&tip_radius_m) != Some(std::cmp::Ordering::Less) {
+            return Err(AeroError::Blade(format!(
+                "tip_radius_m = {tip_radius_m} m must exceed hub_radius_m = {hub_radius_m} m"
+            )));
+        }
         if n == 0 {
             return Err(AeroError::Blade("no blade elements".into()));
         }

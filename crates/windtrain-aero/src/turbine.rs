@@ -205,12 +205,6 @@ impl Turbine {
                 self.hub_radius_m, self.tip_radius_m
             ));
         }
-        if !(self.hub_height_m.is_finite() && self.hub_height_m > 0.0) {
-            return t(format!(
-                "hub_height_m = {} must be positive",
-                self.hub_height_m
-            ));
-        }
         if !self.overhang_m.is_finite() {
             return t("overhang_m is not finite".into());
         }
@@ -221,6 +215,16 @@ impl Turbine {
                     v.to_degrees()
                 ));
             }
+        }
+        // The tip must clear the ground: a hub lower than the rotor radius sends the blade
+        // through it, and the wind there is not defined (review row TT01).
+        if !(self.hub_height_m.is_finite() && self.hub_height_m > self.rotor_radius_m()) {
+            return t(format!(
+                "hub_height_m = {} m must exceed the rotor radius {} m (tip_radius_m cos(cone)): \
+                 the blade tip would pass below the ground",
+                self.hub_height_m,
+                self.rotor_radius_m()
+            ));
         }
         if !(self.rho_kg_m3.is_finite() && self.rho_kg_m3 > 0.0 && self.rho_kg_m3 <= MAX_RHO_KG_M3)
         {

@@ -66,6 +66,23 @@ fn geometry_and_operating_point_errors() {
     let mut t = good.clone();
     t.tip_radius_m = -1.0;
     assert!(t.validate().is_err());
+    // A hub lower than the rotor radius would send the tip through the ground (review TT01).
+    let mut t = good.clone();
+    t.hub_height_m = 30.0;
+    let e = t.validate().unwrap_err().to_string();
+    assert!(e.contains("hub_height_m") && e.contains("ground"), "{e}");
+    // A tip inside the hub is named as such, not as misplaced elements (review TT04).
+    let mut t = good.clone();
+    t.tip_radius_m = 1.0;
+    let e = t
+        .blade
+        .validate(t.hub_radius_m, t.tip_radius_m)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("tip_radius_m") && e.contains("hub_radius_m"),
+        "{e}"
+    );
     let mut t = good.clone();
     t.blade.chord_m[3] = 0.0;
     assert!(t.validate().unwrap_err().to_string().contains("chord"));
