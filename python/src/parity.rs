@@ -12,7 +12,7 @@ use pyo3::types::{PyDict, PyList};
 use windtrain::study::paper::paper_sections;
 use windtrain::study::pipeline::{AeroSeries, GearSeries, LeftRight, RunResult};
 use windtrain::study::timeseries::Channel;
-use windtrain::study::{Analysis, PaperConfig, PaperResults};
+use windtrain::study::{Analysis, PaperResults};
 
 use crate::PyScenario;
 use crate::convert::vec_item;
@@ -155,7 +155,8 @@ pub fn paper_report(
 ) -> PyResult<PyPaperReport> {
     let mut s = PyScenario::extract_arg(scenario, "scenario")?;
     if full {
-        s.study.paper = PaperConfig::full();
+        // As the CLI's --full: the full setting for every field the scenario left at its default.
+        s.study.paper = s.study.paper.with_full_defaults();
     }
     let only: Vec<Analysis> = only
         .unwrap_or_default()

@@ -133,6 +133,35 @@ impl PaperConfig {
             ..PaperConfig::default()
         }
     }
+
+    /// [`PaperConfig::full`] where `self` keeps a default value, `self` where it was changed: the
+    /// Python `paper_report(full=True)` form of the CLI's `--full` (which sets `full()` as the
+    /// defaults under the file and `--set`), for a configuration already built. A field set to
+    /// exactly its default value cannot be told from an unset one and takes the full value.
+    pub fn with_full_defaults(&self) -> Self {
+        let d = PaperConfig::default();
+        let f = PaperConfig::full();
+        let pick = |mine: f64, default: f64, full: f64| if mine == default { full } else { mine };
+        PaperConfig {
+            case_duration_s: pick(self.case_duration_s, d.case_duration_s, f.case_duration_s),
+            case_transient_s: pick(
+                self.case_transient_s,
+                d.case_transient_s,
+                f.case_transient_s,
+            ),
+            grid_points: if self.grid_points == d.grid_points {
+                f.grid_points
+            } else {
+                self.grid_points
+            },
+            seeds: if self.seeds == d.seeds {
+                f.seeds
+            } else {
+                self.seeds
+            },
+            ..self.clone()
+        }
+    }
 }
 
 impl Validate for PaperConfig {
@@ -660,6 +689,26 @@ pub mod section {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `paper_report(full=True)`: the full setting where the user kept the default, the user's
+    /// value where it was changed (the CLI's `--full` puts full() under the file and --set).
+    #[test]
+    fn full_defaults_keep_explicit_settings() {
+        let mut mine = PaperConfig {
+            seeds: 3,
+            ..PaperConfig::default()
+        };
+        mine.case_duration_s = 5.0;
+        let f = mine.with_full_defaults();
+        assert_eq!(f.seeds, 3);
+        assert_eq!(f.case_duration_s, 5.0);
+        assert_eq!(f.grid_points, PaperConfig::full().grid_points);
+        assert_eq!(f.case_transient_s, PaperConfig::full().case_transient_s);
+        assert_eq!(
+            PaperConfig::default().with_full_defaults(),
+            PaperConfig::full()
+        );
+    }
     use windtrain_core::{ConfigFormat, from_str_strict};
 
     #[test]
