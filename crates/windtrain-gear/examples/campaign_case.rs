@@ -4,9 +4,13 @@
 //! `cargo build --release -p windtrain-gear --example campaign_case` then
 //! `/usr/bin/time target/release/examples/campaign_case exact 600` (or `rk4`).
 
+#[path = "support/turbulent_torque.rs"]
+mod turbulent_torque;
+
+use turbulent_torque::turbulent_torque;
 use windtrain_core::Progress;
 use windtrain_gear::{
-    GearIntegrator, GearModel, GearSimConfig, GearboxConfig, NoRecorder, TorqueSeries, integrate,
+    GearIntegrator, GearModel, GearSimConfig, GearboxConfig, NoRecorder, integrate,
 };
 
 fn main() {
@@ -28,31 +32,7 @@ fn main() {
             std::process::exit(1);
         }
     };
-    let mean = 0.8 * cfg.nominal_carrier_torque_n_m();
-    let dt = 0.01;
-    let n = (duration_s / dt).round() as usize + 2;
-    let time_s: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
-    let lines: Vec<(f64, f64)> = (0..40)
-        .map(|k| {
-            let f = 0.02 * 250f64.powf(k as f64 / 39.0);
-            (
-                2.0 * std::f64::consts::PI * f,
-                1.0 / (1.0 + 6.0 * f).powf(5.0 / 6.0),
-            )
-        })
-        .collect();
-    let torque_n_m = time_s
-        .iter()
-        .map(|&t| {
-            let turb: f64 = lines
-                .iter()
-                .enumerate()
-                .map(|(k, &(w, a))| a * (w * t + 2.4 * k as f64).sin())
-                .sum();
-            mean * (1.0 + 0.05 * turb)
-        })
-        .collect();
-    let torque = TorqueSeries { time_s, torque_n_m };
+    let torque = turbulent_torque(0.8 * cfg.nominal_carrier_torque_n_m(), duration_s);
     let sim = GearSimConfig {
         duration_s,
         transient_s: 5.0,
