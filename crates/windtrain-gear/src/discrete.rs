@@ -46,8 +46,8 @@ use crate::config::{GearSimConfig, MeshStiffnessVariation};
 use crate::loadsharing::{LoadSharingAccumulator, sl_sample};
 use crate::model::{GearModel, harmonic_table};
 use crate::simulate::{
-    Integration, MAX_OUTPUT_SAMPLES, MIN_LOAD_FRACTION, Recorder, Sample, TorqueCursor,
-    TorqueSeries, initial_state, remove_rigid, series_mean,
+    Integration, MAX_OUTPUT_SAMPLES, Recorder, Sample, TorqueCursor, TorqueSeries, close_window,
+    initial_state, remove_rigid, series_mean,
 };
 
 /// Steps per period of the highest transmission-error harmonic at most (40: a sampled sinusoid's
@@ -491,13 +491,7 @@ pub(crate) fn integrate_exact<R: Recorder>(
         torque_sum += cursor.at(t_end);
         torque_n += 1;
     }
-    let mean_torque = torque_sum / torque_n.max(1) as f64;
-    let nominal = model.config.nominal_carrier_torque_n_m();
-    let load_sharing = if mean_torque > MIN_LOAD_FRACTION * nominal {
-        ls.finish()
-    } else {
-        None
-    };
+    let (load_sharing, mean_torque) = close_window(model, &ls, torque_sum, torque_n);
     Ok(Integration {
         load_sharing,
         window_mean_torque_n_m: mean_torque,

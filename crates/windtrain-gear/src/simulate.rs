@@ -829,6 +829,25 @@ pub fn simulate_from(
 /// divides by the total mesh force, and there the ratio measures the excitation, not sharing.
 pub const MIN_LOAD_FRACTION: f64 = 1e-3;
 
+/// The load sharing of a closed window and its mean carrier torque, N m: the statistics only
+/// when the mean torque `torque_sum / torque_n` exceeds [`MIN_LOAD_FRACTION`] of the nominal
+/// (shared by the RK4 and the exact integrators).
+pub(crate) fn close_window(
+    model: &GearModel,
+    ls: &LoadSharingAccumulator,
+    torque_sum: f64,
+    torque_n: usize,
+) -> (Option<(GlobalLoadSharing, PlanetSharing)>, f64) {
+    let mean_torque = torque_sum / torque_n.max(1) as f64;
+    let nominal = model.config.nominal_carrier_torque_n_m();
+    let load_sharing = if mean_torque > MIN_LOAD_FRACTION * nominal {
+        ls.finish()
+    } else {
+        None
+    };
+    (load_sharing, mean_torque)
+}
+
 /// The step: (h, steps per output interval, output samples, stability limit if computed).
 fn choose_step(
     model: &GearModel,
@@ -1038,13 +1057,7 @@ pub fn integrate<R: Recorder>(
         torque_sum += cursor.at(t_end);
         torque_n += 1;
     }
-    let mean_torque = torque_sum / torque_n.max(1) as f64;
-    let nominal = model.config.nominal_carrier_torque_n_m();
-    let load_sharing = if mean_torque > MIN_LOAD_FRACTION * nominal {
-        ls.finish()
-    } else {
-        None
-    };
+    let (load_sharing, mean_torque) = close_window(model, &ls, torque_sum, torque_n);
     Ok(Integration {
         load_sharing,
         window_mean_torque_n_m: mean_torque,
