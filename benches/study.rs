@@ -4,7 +4,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use windtrain::core::{Progress, with_threads};
-use windtrain::study::analyses::{K_SUN, stiffness_grid};
+use windtrain::paper::analyses::{K_SUN, stiffness_grid};
 use windtrain::study::{Scenario, run_scenario};
 
 fn short() -> Scenario {

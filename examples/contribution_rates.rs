@@ -4,8 +4,8 @@
 //! `cargo run --release --example contribution_rates`
 
 use windtrain::core::Progress;
+use windtrain::paper::analyses::{contribution_analysis, effect_runs};
 use windtrain::study::Scenario;
-use windtrain::study::analyses::{contribution_analysis, effect_runs};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut scenario = Scenario::default();

@@ -4,8 +4,8 @@
 //! `cargo run --release --example stiffness_sweep`
 
 use windtrain::core::{Progress, with_threads};
+use windtrain::paper::analyses::{K_SUN, log_space, stiffness_grid};
 use windtrain::study::Scenario;
-use windtrain::study::analyses::{K_SUN, log_space, stiffness_grid};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut scenario = Scenario::default();

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Every test of windtrain, Rust and Python, from a fresh checkout. The steps, in four groups:
 #   lint:   cargo fmt --check; clippy on all targets with warnings as errors; rustdoc with
-#           warnings as errors; the unused-dependency check (scripts/ci/unused_deps.py)
+#           warnings as errors; the unused-dependency check (scripts/ci/unused_deps.py); every
+#           path and `cargo test -p X --test it FILE::` quoted in the docs exists
+#           (scripts/ci/doc_paths.py)
 #   rust:   cargo test (numerics built optimised, see [profile.test])
 #   bench:  every criterion bench run once in its test mode (short fields), built in the test
 #           profile with the rust group's feature resolution (`cargo test --workspace --bench
@@ -54,6 +56,7 @@ lint() {
   step "lint: cargo doc (warnings are errors)" \
     env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
   step "lint: unused dependencies" python3 scripts/ci/unused_deps.py
+  step "lint: paths and test commands quoted in the docs exist" python3 scripts/ci/doc_paths.py
 }
 
 rust() {

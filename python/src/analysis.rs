@@ -7,7 +7,7 @@
 use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyArrayLike2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use windtrain::study::contribution::{self, ContributionRates, RemovalRuns};
+use windtrain::paper::contribution::{self, ContributionRates, RemovalRuns};
 use windtrain::study::loadsharing;
 
 use crate::errors::{PyResultExt, config_error};

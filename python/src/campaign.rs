@@ -5,8 +5,8 @@
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
-use windtrain::study::campaign as study_campaign;
-use windtrain::study::campaign::{CampaignConfig, CampaignStatus, ResolvedCampaign};
+use windtrain::campaign as study_campaign;
+use windtrain::campaign::{CampaignConfig, CampaignStatus, ResolvedCampaign};
 
 use crate::errors::{PyResultExt, config_error};
 use crate::runner;

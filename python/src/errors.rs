@@ -284,6 +284,19 @@ impl IntoPyErr for windtrain::study::StudyError {
     }
 }
 
+impl IntoPyErr for windtrain::fatigue::FatigueError {
+    /// As the study error a campaign reports: a bad setting is a configuration error naming its
+    /// field, unusable data is data.
+    fn into_py_err(self) -> PyErr {
+        use windtrain::fatigue::FatigueError as F;
+        use windtrain::study::StudyError as E;
+        match self {
+            F::Config(c) => E::Config(c).into_py_err(),
+            F::Data(d) => E::Data(d).into_py_err(),
+        }
+    }
+}
+
 /// `Result<T, E>` to `PyResult<T>` for every Rust error with a Python mapping.
 pub trait PyResultExt<T> {
     /// Map the error to its Python exception.

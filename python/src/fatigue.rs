@@ -6,10 +6,8 @@
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike1, PyArrayLike2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use windtrain::study::climate::ClimateConfig;
-use windtrain::study::fatigue::{
-    self, DelConfig, EquivalentCycles, LifetimeCase, Speed, TorqueBins,
-};
+use windtrain::campaign::climate::ClimateConfig;
+use windtrain::fatigue::{self, DelConfig, EquivalentCycles, LifetimeCase, Speed, TorqueBins};
 
 use crate::config_class;
 use crate::errors::{PyResultExt, argument_error, config_error};
@@ -17,7 +15,7 @@ use crate::errors::{PyResultExt, argument_error, config_error};
 config_class!(
     PyClimateConfig,
     "ClimateConfig",
-    windtrain::study::climate::ClimateConfig
+    windtrain::campaign::climate::ClimateConfig
 );
 
 type Arr1<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
@@ -181,7 +179,7 @@ pub fn fatigue_lifetime_dels<'py>(
             let mut cases = Vec::with_capacity(xs.len());
             for (k, x) in xs.iter().enumerate() {
                 let cycles = fatigue::rainflow(x)
-                    .map_err(|e| windtrain::study::StudyError::Data(format!("series[{k}]: {e}")))?;
+                    .map_err(|e| fatigue::FatigueError::Data(format!("series[{k}]: {e}")))?;
                 cases.push(LifetimeCase {
                     cycles,
                     duration_s: duration_s[k],
@@ -495,7 +493,7 @@ pub fn climate_wind_bins<'py>(
     };
     let b = cfg.bins().py_err()?;
     let out = PyDict::new(py);
-    let col = |f: fn(&windtrain::study::climate::WindBin) -> f64| {
+    let col = |f: fn(&windtrain::campaign::climate::WindBin) -> f64| {
         b.bins.iter().map(f).collect::<Vec<f64>>()
     };
     out.set_item("lower_m_s", col(|x| x.lower_m_s).into_pyarray(py))?;

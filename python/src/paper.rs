@@ -6,8 +6,8 @@
 
 use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
-use windtrain::study::analyses::{self, EffectRuns, Effects};
-use windtrain::study::paper::PaperTable;
+use windtrain::paper::PaperTable;
+use windtrain::paper::analyses::{self, EffectRuns, Effects};
 
 use crate::PyScenario;
 use crate::convert::to_py;
@@ -108,7 +108,7 @@ fn effects_arg(effects: &Bound<'_, PyAny>) -> PyResult<Effects> {
 /// Tables 3-4: one run per value of `parameter` with the effects (turbulence, shear, shadow).
 ///
 /// For the paper's two parameters (`wind.shear_exponent`, `wind.tower_top_radius_m`) the values,
-/// effects and label default to the paper's table ([`windtrain::study::paper::TABLE3`] and
+/// effects and label default to the paper's table ([`windtrain::paper::TABLE3`] and
 /// `TABLE4`, the ones `windtrain paper` uses); for any other parameter `values` is required and
 /// the effects default to wind shear alone.
 #[pyfunction]

@@ -9,10 +9,10 @@ use std::path::PathBuf;
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use windtrain::study::paper::paper_sections;
+use windtrain::paper::paper_sections;
+use windtrain::paper::{Analysis, PaperResults};
 use windtrain::study::pipeline::{AeroSeries, GearSeries, LeftRight, RunResult};
 use windtrain::study::timeseries::Channel;
-use windtrain::study::{Analysis, PaperResults};
 
 use crate::PyScenario;
 use crate::convert::vec_item;
@@ -55,7 +55,7 @@ impl PyPaperReport {
 
     /// The summary, key for key the `summary.json` the CLI writes (plain dicts, lists, floats).
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        pythonize::pythonize(py, &windtrain::study::paper::paper_summary(&self.inner)).py_err()
+        pythonize::pythonize(py, &windtrain::paper::paper_summary(&self.inner)).py_err()
     }
 
     /// Write `out/report.html` and `out/summary.json` (the CLI's writer); returns the two paths.
@@ -65,7 +65,7 @@ impl PyPaperReport {
     fn write(&self, py: Python<'_>, out: PathBuf, overwrite: bool) -> PyResult<(String, String)> {
         let r = &self.inner;
         let dir = crate::outdir::open(&out, "paper", &r.scenario, overwrite)?;
-        py.detach(|| windtrain::study::write_paper(r, &out))
+        py.detach(|| windtrain::paper::write_paper(r, &out))
             .py_err()?;
         crate::outdir::finish(dir, &["report.html", "summary.json"])?;
         Ok((
@@ -184,11 +184,11 @@ pub fn paper_report(
         .transpose()?;
     let dir = out.clone();
     let r = runner::run(py, "paper", threads, progress, |p| {
-        windtrain::study::run_paper(&s, &only, dir.as_deref(), resume, p)
+        windtrain::paper::run_paper(&s, &only, dir.as_deref(), resume, p)
     })?
     .py_err()?;
     if let Some(d) = &out {
-        py.detach(|| windtrain::study::write_paper(&r, d))
+        py.detach(|| windtrain::paper::write_paper(&r, d))
             .py_err()?;
     }
     if let Some(rec) = record {

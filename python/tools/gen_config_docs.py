@@ -43,7 +43,7 @@ CLASSES = {
                       "The herringbone planetary stage (section `gearbox`), Table 2's values."),
     "GearSimConfig": ("crates/windtrain-gear/src/config.rs", "GearSimConfig",
                       "How the gear dynamics are integrated (section `gear_solver`)."),
-    "ClimateConfig": ("crates/windtrain-study/src/climate.rs", "ClimateConfig",
+    "ClimateConfig": ("crates/windtrain-campaign/src/climate.rs", "ClimateConfig",
                       "The wind climate of a campaign: IEC class, wind-speed distribution, bins."),
 }
 

@@ -6,8 +6,8 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+use windtrain_campaign::{self as campaign, CampaignConfig, CampaignResults, CampaignStatus};
 use windtrain_core::Progress;
-use windtrain_study::campaign::{self, CampaignConfig, CampaignResults, CampaignStatus};
 
 use super::common::{CliError, CliResult, Common, install_ctrlc};
 

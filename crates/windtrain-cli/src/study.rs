@@ -50,7 +50,7 @@ pub struct PaperArgs {
     /// Run only these analyses (comma separated): revolution (figs 9-11), grids (figs 12-15),
     /// effects (figs 16-23, eq. 41), tables (tables 3-4), beyond (seeds, K_gamma, wind bins).
     #[arg(long, value_delimiter = ',', value_name = "ANALYSIS", value_parser = analysis_parser())]
-    only: Vec<windtrain_study::Analysis>,
+    only: Vec<windtrain_paper::Analysis>,
     /// Calibrated scenario reported beside the default (default: the shipped
     /// data/scenarios/paper-calibrated.toml; its `study` and `simulation` come from the report's).
     #[arg(long, value_name = "FILE", conflicts_with = "no_calibrated")]
@@ -66,11 +66,11 @@ pub struct PaperArgs {
 
 /// `--only`'s values: the study's own names and parser (no mirrored enum), with one help line
 /// each.
-fn analysis_parser() -> impl clap::builder::TypedValueParser<Value = windtrain_study::Analysis> {
+fn analysis_parser() -> impl clap::builder::TypedValueParser<Value = windtrain_paper::Analysis> {
     use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
     let values =
-        windtrain_study::Analysis::ALL.map(|a| PossibleValue::new(a.name()).help(a.help()));
-    PossibleValuesParser::new(values).try_map(|s| s.parse::<windtrain_study::Analysis>())
+        windtrain_paper::Analysis::ALL.map(|a| PossibleValue::new(a.name()).help(a.help()));
+    PossibleValuesParser::new(values).try_map(|s| s.parse::<windtrain_paper::Analysis>())
 }
 
 /// The scenario of `--config`/`--set`, with `--seed` as `simulation.seed`.
@@ -224,11 +224,11 @@ pub fn paper(a: PaperArgs) -> CliResult {
                 c.simulation = scenario.simulation.clone();
                 c
             }
-            None => windtrain_study::paper::paper_calibrated_scenario(&scenario)?,
+            None => windtrain_paper::paper_calibrated_scenario(&scenario)?,
         })
     };
     let pair = a.common.run_with_progress("paper", |p| {
-        windtrain_study::paper::run_paper_pair(
+        windtrain_paper::run_paper_pair(
             &scenario,
             calibrated.as_ref(),
             &only,
@@ -237,7 +237,7 @@ pub fn paper(a: PaperArgs) -> CliResult {
             p,
         )
     })?;
-    windtrain_study::paper::write_paper_pair(&pair, &out)?;
+    windtrain_paper::write_paper_pair(&pair, &out)?;
     dir.finish_written()?;
     let results = &pair.default;
     let t = &results.timing_s;

@@ -178,14 +178,14 @@ impl Default for CalibrationSpec {
 /// overrides for [`CalibrationSpec::conditions`].
 pub fn paper_table3_conditions(base: &Scenario) -> Vec<String> {
     let p = &base.study.paper;
-    let e = crate::paper::TABLE3.effects;
+    let e = crate::paper_tables::TABLE3.effects;
     vec![
         format!("wind.turbulence={}", e.turbulence),
         format!("wind.tower_shadow={}", e.tower_shadow),
         format!("wind.wind_shear={}", e.wind_shear),
         format!(
             "{}={}",
-            crate::paper::TABLE3.parameter,
+            crate::paper_tables::TABLE3.parameter,
             fmt_num(p.shear_exponents.first().copied().unwrap_or(0.0))
         ),
         format!("simulation.duration_s={}", fmt_num(p.case_duration_s)),

@@ -1,34 +1,29 @@
-//! The study: one scenario from wind to rotor to gearbox, and the paper's analyses (sections 3-4).
+//! The study: one scenario from wind to rotor to gearbox (sections 2.5 and 3 of the paper), the
+//! sweeps over it and the calibration of a scenario to known load sharing.
 //!
-//! Stage 4 of the windtrain pipeline.
+//! The rooms above it (the paper's analyses in `windtrain-paper`, campaigns in
+//! `windtrain-campaign`) call it; it knows neither.
 //!
 //! - [`scenario`]: the strict scenario file (wind, turbine, gearbox, simulation, study) and its
 //!   cross-section validation;
-//! - [`timeseries`]: CSV and OpenFAST-style `.out` writers;
-//! - [`loadsharing`]: eqs. 39-40, load sharing from mesh forces and window statistics;
-//! - [`contribution`]: eq. 41, contribution rates (the paper's and a robust definition) and the
-//!   real-time rate of change;
 //! - [`pipeline`]: `run_scenario`, wind -> aero -> gear; [`output`]: what `windtrain run` writes;
-//! - [`analyses`]: the paper's figures and tables, each a function;
+//! - [`loadsharing`]: eqs. 39-40, load sharing from mesh forces and window statistics;
 //! - [`sweep`]: the parallel, resumable sweep driver and the one scenario sweep both front ends
 //!   call;
+//! - [`calibrate`]: fitting free gearbox parameters to target load-sharing factors;
+//! - [`paper_tables`]: the data of the paper's Tables 3 and 4 and the wind-effect switches;
+//! - [`timeseries`]: CSV and OpenFAST-style `.out` writers; [`openfast_out`]: the `.out`/`.outb`
+//!   reader;
 //! - [`warnings`]: the one channel for warnings about a scenario;
-//! - [`plot`] and [`report`]: SVG figures and the self-contained `report.html`.
+//! - [`error`]: the study's error type.
 
-pub mod analyses;
 pub mod calibrate;
-pub mod campaign;
-pub mod climate;
-pub mod contribution;
 pub mod error;
-pub mod fatigue;
 pub mod loadsharing;
 pub mod openfast_out;
 pub mod output;
-pub mod paper;
+pub mod paper_tables;
 pub mod pipeline;
-pub mod plot;
-pub mod report;
 pub mod scenario;
 pub mod sweep;
 pub mod timeseries;
@@ -36,7 +31,6 @@ pub mod warnings;
 
 pub use error::StudyError;
 pub use output::{RunSummary, write_run, write_wind_bts};
-pub use paper::{Analysis, PaperResults, run_paper, write_paper};
 pub use pipeline::{
     AeroSeries, GearSeries, GlobalLoadSharing, InflowSource, RotorRun, RunResult, aero_stage,
     gear_stage, rotor_run, run_scenario,

@@ -127,8 +127,7 @@ fn campaign_base_and_embedded_paths_resolve_against_the_campaign_file() {
     std::fs::write(work.join("sub/by_path.toml"), "base = \"scenario.toml\"\n").unwrap();
     let want = work.join("sub/tt/ok.toml").display().to_string();
     for f in ["embedded.toml", "by_path.toml"] {
-        let c = windtrain_study::campaign::CampaignConfig::from_path(&work.join("sub").join(f))
-            .unwrap();
+        let c = windtrain_campaign::CampaignConfig::from_path(&work.join("sub").join(f)).unwrap();
         let r = c.resolve(None).unwrap();
         assert_eq!(r.base.turbine.kind, want, "{f}");
     }

@@ -5,9 +5,9 @@
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use windtrain_core::Progress;
+use windtrain_fatigue::{DelConfig, damage_equivalent_loads};
 use windtrain_gear::{GearIntegrator, GearModel, GearRun, GearSimConfig, TorqueSeries, simulate};
 use windtrain_study::Scenario;
-use windtrain_study::fatigue::{DelConfig, damage_equivalent_loads};
 use windtrain_study::pipeline::{aero_stage, gear_stage};
 
 /// A short turbulent scenario: 8 s at the default aero step, 200 Hz output.

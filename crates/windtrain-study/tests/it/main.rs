@@ -3,12 +3,9 @@
 //! so a test is named `FILE::test_name`: `cargo test -p windtrain-study --test it FILE::` runs
 //! one file. A new test file goes in this folder with a `mod` line below.
 
-mod aero_chain;
-mod analyses;
 mod calibrate;
 mod end_to_end;
 mod exact_gear;
 mod frontends;
-mod paper_summary;
 mod properties;
 mod wind_fit;

@@ -1,0 +1,794 @@
+//! Running cases: one case file to one case result, and a whole campaign in parallel into a
+//! folder that resumes.
+//!
+//! A case runs the scenario's wind and rotor stages ([`windtrain_study::pipeline::rotor_run`], with the
+//! scenario's controller) and the gear stage driven by the rotor's hub torque
+//! ([`windtrain_study::pipeline::gear_stage`]), then reduces the records after the transient to what the
+//! campaign keeps: min / mean / max / std of every channel (DLC 1.1-style statistics), the
+//! rainflow damage sums and short-term DELs of every load channel, the LDD of the carrier torque
+//! and K_gamma per torque bin on the campaign's fixed edges. Those reductions add over cases, so
+//! [`mod@super::collect`] builds the lifetime results from the case files alone, without the time
+//! series.
+//!
+//! The carrier torque is the torque the gearbox carries, from the gear model's response:
+//! [`windtrain_gear::GearModel::carrier_torque_n_m`], r_c times the tangential planet-bearing
+//! forces over every planet and helix half, at the gear stage's output samples. It equals the
+//! hub torque that drives the gear stage less the carrier's inertial torque J_c theta_c''
+//! (docs/model.md, gear stage "Outputs and load sharing"). Its DELs, the LDD and the K_gamma
+//! binning use it.
+//!
+//! Folder layout: `DIR/campaign.json` (manifest: the resolved campaign, its hash, the cases),
+//! `DIR/cases/<id>.json` (one result per case, written through `windtrain_core::fsio` as the case
+//! finishes), `DIR/cases/<id>.error.json` (a case that failed: its error kind and message; the
+//! other cases go on, a rerun retries it and deletes the record when it succeeds), `DIR/timing/<id>.json` (wall times, kept apart so results are byte-identical run to
+//! run), `DIR/plan/<id>.json` (case files, by `plan`).
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use windtrain_core::{ErrorKind, HasKind, Progress, Validate};
+
+use super::config::ResolvedCampaign;
+use super::plan::{CaseFile, CaseSpec, case_files, plan_path};
+use crate::climate::WindBins;
+use windtrain_fatigue::{
+    DamageEquivalentLoad, KGammaByTorque, LoadDuration, Speed, TorqueBins, del_from_cycles,
+    k_gamma_by_torque, load_duration, rainflow,
+};
+use windtrain_study::StudyError;
+use windtrain_study::pipeline::{InflowSource, LeftRight, StageTiming, rotor_run};
+use windtrain_study::timeseries::{interpolate, write_json};
+use windtrain_study::warnings::{Warning, scenario_warnings};
+
+/// Format tag of a case result.
+pub const CASE_RESULT_FORMAT: &str = "windtrain-campaign-result/1";
+/// Format tag of the manifest.
+pub const MANIFEST_FORMAT: &str = "windtrain-campaign/1";
+
+/// Format tag of a failed case's record.
+pub const CASE_ERROR_FORMAT: &str = "windtrain-campaign-error/1";
+
+/// A case that failed (`DIR/cases/<id>.error.json`): a simulation error, an instability or an
+/// invalid case. Cancellation and file errors stop the campaign instead and leave no record.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseFailure {
+    /// [`CASE_ERROR_FORMAT`].
+    pub format: String,
+    /// Hash of the campaign.
+    pub campaign_hash: String,
+    /// The case.
+    pub case: CaseSpec,
+    /// The error's kind (`Input`: an invalid case; `Failed`: a simulation that did not finish).
+    pub kind: ErrorKind,
+    /// The error message.
+    pub message: String,
+}
+
+/// Path of the failure record of case `id` under `dir`.
+pub fn error_path(dir: &Path, id: &str) -> PathBuf {
+    dir.join("cases").join(format!("{id}.error.json"))
+}
+
+/// The failure record of `case` in `dir`, if there is one of the campaign `hash`.
+pub fn read_failure(dir: &Path, hash: &str, case: &CaseSpec) -> Option<CaseFailure> {
+    let text = std::fs::read_to_string(error_path(dir, &case.id)).ok()?;
+    let f: CaseFailure = serde_json::from_str(&text).ok()?;
+    (f.format == CASE_ERROR_FORMAT && f.campaign_hash == hash && f.case == *case).then_some(f)
+}
+
+/// `id (message)` for up to 10 failures, one line.
+pub(crate) fn failure_list(failures: &[(String, String)]) -> String {
+    let mut s: Vec<String> = failures
+        .iter()
+        .take(10)
+        .map(|(id, m)| format!("{id} ({})", m.replace('\n', " ")))
+        .collect();
+    if failures.len() > 10 {
+        s.push(format!("and {} more", failures.len() - 10));
+    }
+    s.join("; ")
+}
+
+/// DLC 1.1-style statistics of one channel over the counted window.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelStats {
+    /// Channel name, e.g. `hub_torque`.
+    pub name: String,
+    /// Unit, e.g. `N m`.
+    pub unit: String,
+    /// Smallest sample.
+    pub min: f64,
+    /// Mean.
+    pub mean: f64,
+    /// Largest sample.
+    pub max: f64,
+    /// Population standard deviation.
+    pub std: f64,
+}
+
+/// Rainflow summary of one load channel: what lifetime DELs need, and the case's own DELs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelFatigue {
+    /// Channel name.
+    pub name: String,
+    /// Unit of the ranges.
+    pub unit: String,
+    /// Counted duration of the channel's record, s.
+    pub duration_s: f64,
+    /// Largest rainflow range S_max, in the channel's unit.
+    pub max_range: f64,
+    /// Per Wohler exponent m: sum_i n_i (S_i / S_max)^m, cycles.
+    pub scaled_damage: Vec<f64>,
+    /// Short-term DELs of the case (over the counted window), per exponent.
+    pub del: Vec<DamageEquivalentLoad>,
+}
+
+/// What one case leaves behind (the case file under `DIR/cases/`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// [`CASE_RESULT_FORMAT`].
+    pub format: String,
+    /// Hash of the campaign.
+    pub campaign_hash: String,
+    /// The case.
+    pub case: CaseSpec,
+    /// Counted duration (after the transient), s.
+    pub counted_s: f64,
+    /// Statistics of every channel.
+    pub statistics: Vec<ChannelStats>,
+    /// Rainflow summaries of the load channels.
+    pub fatigue: Vec<ChannelFatigue>,
+    /// LDD of the carrier torque over the counted window (time in s, revolutions).
+    pub ldd: LoadDuration,
+    /// K_gamma of the sun-planet meshes (whole planet: left + right helix) per torque bin.
+    pub k_gamma_sun_planet: KGammaByTorque,
+    /// K_gamma of the ring-planet meshes per torque bin.
+    pub k_gamma_ring_planet: KGammaByTorque,
+    /// Warnings about the case's scenario.
+    pub warnings: Vec<Warning>,
+}
+
+fn stats(name: &str, unit: &str, x: &[f64]) -> ChannelStats {
+    let n = x.len().max(1) as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+    ChannelStats {
+        name: name.into(),
+        unit: unit.into(),
+        min: x.iter().copied().fold(f64::INFINITY, f64::min),
+        mean,
+        max: x.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        std: var.sqrt(),
+    }
+}
+
+pub(crate) fn fatigue_of(
+    name: &str,
+    unit: &str,
+    x: &[f64],
+    counted_s: f64,
+    a: &super::plan::Analysis,
+) -> Result<ChannelFatigue, StudyError> {
+    let cycles = rainflow(x).map_err(|e| StudyError::Data(format!("{name}: {e}")))?;
+    let s_max = cycles.max_range();
+    let n_eq = a.del.equivalent.n_eq(counted_s);
+    Ok(ChannelFatigue {
+        name: name.into(),
+        unit: unit.into(),
+        duration_s: counted_s,
+        max_range: s_max,
+        scaled_damage: a
+            .del
+            .wohler_exponents
+            .iter()
+            .map(|&m| {
+                if s_max > 0.0 {
+                    cycles.scaled_damage_sum(m, s_max)
+                } else {
+                    0.0
+                }
+            })
+            .collect(),
+        del: a
+            .del
+            .wohler_exponents
+            .iter()
+            .map(|&m| DamageEquivalentLoad {
+                wohler_exponent: m,
+                del: del_from_cycles(&cycles, m, n_eq),
+                n_eq,
+            })
+            .collect(),
+    })
+}
+
+/// What the campaign keeps of the gear stage, at its output samples.
+#[derive(Default)]
+struct CampaignGear {
+    /// Sample times, s.
+    time_s: Vec<f64>,
+    /// Torque the carrier transmits to the planets, N m.
+    carrier_torque_n_m: Vec<f64>,
+    /// Sun-planet mesh forces, N.
+    sun_planet_force_n: LeftRight,
+    /// Ring-planet mesh forces, N.
+    ring_planet_force_n: LeftRight,
+}
+
+impl windtrain_gear::Recorder for CampaignGear {
+    fn start(&mut self, model: &windtrain_gear::GearModel, samples: usize) {
+        let n = model.layout.planets;
+        let lr = || LeftRight {
+            left: (0..n).map(|_| Vec::with_capacity(samples)).collect(),
+            right: (0..n).map(|_| Vec::with_capacity(samples)).collect(),
+        };
+        self.time_s = Vec::with_capacity(samples);
+        self.carrier_torque_n_m = Vec::with_capacity(samples);
+        self.sun_planet_force_n = lr();
+        self.ring_planet_force_n = lr();
+    }
+
+    fn record(&mut self, model: &windtrain_gear::GearModel, s: &windtrain_gear::Sample<'_>) {
+        use windtrain_gear::{MeshKind, Side};
+        let lay = &model.layout;
+        self.time_s.push(s.time_s);
+        self.carrier_torque_n_m
+            .push(model.carrier_torque_n_m(s.displacement, s.velocity));
+        for (mesh, force) in [
+            (MeshKind::SunPlanet, &mut self.sun_planet_force_n),
+            (MeshKind::RingPlanet, &mut self.ring_planet_force_n),
+        ] {
+            for side in Side::BOTH {
+                let f = match side {
+                    Side::Left => &mut force.left,
+                    Side::Right => &mut force.right,
+                };
+                for (p, fp) in f.iter_mut().enumerate() {
+                    fp.push(s.mesh_force_n[lay.mesh_index(mesh, side, p)]);
+                }
+            }
+        }
+    }
+}
+
+/// The gear stage of a case, driven by the hub torque `hub_torque_n_m` at `time_s` (from 0):
+/// the scenario's gearbox and gear solver, keeping the mesh forces and the carrier torque (the
+/// campaign does not use the gear stage's load-sharing window, so it is not formed).
+fn campaign_gear(
+    s: &windtrain_study::scenario::Scenario,
+    time_s: &[f64],
+    hub_torque_n_m: &[f64],
+    progress: &Progress,
+) -> Result<CampaignGear, StudyError> {
+    let cfg = s.stage_configs()?;
+    let model = windtrain_gear::GearModel::new(&cfg.gearbox)?;
+    let torque = windtrain_gear::TorqueSeries {
+        time_s: time_s.to_vec(),
+        torque_n_m: hub_torque_n_m.to_vec(),
+    };
+    let mut rec = CampaignGear::default();
+    windtrain_gear::integrate(&model, &torque, &cfg.gear_solver, progress, None, &mut rec)?;
+    Ok(rec)
+}
+
+/// Run one case: wind, rotor (with the scenario's controller), gear, and the reductions.
+/// Returns the result and the wall time per stage.
+pub fn run_case(
+    file: &CaseFile,
+    progress: &Progress,
+) -> Result<(CaseResult, StageTiming), StudyError> {
+    let s = &file.scenario;
+    let a = &file.analysis;
+    s.validate()
+        .map_err(|e| e.prefixed(&format!("case {}: scenario", file.case.id)))?;
+    let run = rotor_run(s, InflowSource::Generated, progress)?;
+    progress.check()?;
+    let ts = &run.series;
+    let t_start = ts.time_s.first().copied().unwrap_or(0.0);
+    let time: Vec<f64> = ts.time_s.iter().map(|t| t - t_start).collect();
+    let t0 = Instant::now();
+    let gear = campaign_gear(s, &time, &ts.hub_torque_n_m, progress)?;
+    let mut timing = run.timing_s;
+    timing.gear_s = t0.elapsed().as_secs_f64();
+
+    // Counted windows: samples at or after the transient.
+    let first = |t: &[f64]| t.partition_point(|v| *v < a.transient_s);
+    let ka = first(&time);
+    let kg = first(&gear.time_s);
+    if time.len() < ka + 2 || gear.time_s.len() < kg + 2 {
+        return Err(StudyError::Data(format!(
+            "case {}: fewer than 2 samples after the {} s transient",
+            file.case.id, a.transient_s
+        )));
+    }
+    let counted_s = time[time.len() - 1] - time[ka];
+    let cut = |x: &[f64]| x[ka.min(x.len())..].to_vec();
+    let n_aero = time.len();
+    let or_const = |x: &[f64], c: f64| {
+        if x.len() == n_aero {
+            cut(x)
+        } else {
+            vec![c; n_aero - ka]
+        }
+    };
+    let rad_s_to_rpm = 60.0 / std::f64::consts::TAU;
+    let speed_rad_s = or_const(&ts.rotor_speed_series_rad_s, ts.rotor_speed_rad_s);
+    let pitch0 = s.turbine.pitch_deg.to_radians();
+    let pitch_deg: Vec<f64> = or_const(&ts.pitch_rad, pitch0)
+        .iter()
+        .map(|p| p.to_degrees())
+        .collect();
+
+    // (name, unit, values, fatigue?)
+    let mut ch: Vec<(String, &str, Vec<f64>, bool)> = vec![
+        (
+            "hub_wind_speed".into(),
+            "m/s",
+            cut(&ts.hub_wind_speed_m_s),
+            false,
+        ),
+        (
+            "rotor_wind_speed".into(),
+            "m/s",
+            cut(&ts.rotor_wind_speed_m_s),
+            false,
+        ),
+        (
+            "rotor_speed".into(),
+            "rpm",
+            speed_rad_s.iter().map(|w| w * rad_s_to_rpm).collect(),
+            false,
+        ),
+        ("pitch".into(), "deg", pitch_deg, false),
+        ("aero_power".into(), "W", cut(&ts.power_w), false),
+    ];
+    if ts.electrical_power_w.len() == n_aero {
+        ch.push((
+            "electrical_power".into(),
+            "W",
+            cut(&ts.electrical_power_w),
+            false,
+        ));
+    }
+    if ts.generator_torque_n_m.len() == n_aero {
+        ch.push((
+            "generator_torque".into(),
+            "N m",
+            cut(&ts.generator_torque_n_m),
+            true,
+        ));
+    }
+    ch.push(("hub_torque".into(), "N m", cut(&ts.hub_torque_n_m), true));
+    ch.push(("thrust".into(), "N", cut(&ts.rotor_thrust_n), true));
+    for (b, x) in ts.blade_torque_n_m.iter().enumerate() {
+        // The blade's torque about the rotor axis: its in-plane (edgewise) root moment about the
+        // hub centre from the aerodynamic forces.
+        ch.push((format!("blade{}_torque", b + 1), "N m", cut(x), true));
+    }
+    for (b, x) in ts.blade_thrust_n.iter().enumerate() {
+        ch.push((format!("blade{}_thrust", b + 1), "N", cut(x), true));
+    }
+    // Aerodynamic blade root bending moments in the coned frame (OpenFAST RootMyc / RootMxc),
+    // named as pCrunch / MLife users expect.
+    for (tag, m) in [
+        ("root_flap", &ts.blade_root_flap_moment_n_m),
+        ("root_edge", &ts.blade_root_edge_moment_n_m),
+    ] {
+        for (b, x) in m.iter().enumerate().filter(|(_, x)| x.len() == n_aero) {
+            ch.push((format!("{tag}_{}", b + 1), "N m", cut(x), true));
+        }
+    }
+    if ts.hub_moment_y_n_m.len() == n_aero {
+        ch.push((
+            "hub_moment_y".into(),
+            "N m",
+            cut(&ts.hub_moment_y_n_m),
+            true,
+        ));
+        ch.push((
+            "hub_moment_z".into(),
+            "N m",
+            cut(&ts.hub_moment_z_n_m),
+            true,
+        ));
+    }
+    // Gear channels at the gear samples.
+    let gt = &gear.time_s[kg..];
+    let carrier = gear.carrier_torque_n_m[kg..].to_vec();
+    ch.push(("carrier_torque".into(), "N m", carrier.clone(), true));
+    let n_planets = gear.sun_planet_force_n.left.len();
+    for (tag, lr) in [
+        ("Fsp", &gear.sun_planet_force_n),
+        ("Frp", &gear.ring_planet_force_n),
+    ] {
+        for p in 0..n_planets {
+            ch.push((
+                format!("{tag}{}_L", p + 1),
+                "N",
+                lr.left[p][kg..].to_vec(),
+                true,
+            ));
+            ch.push((
+                format!("{tag}{}_R", p + 1),
+                "N",
+                lr.right[p][kg..].to_vec(),
+                true,
+            ));
+        }
+    }
+    let counted_gear_s = gt[gt.len() - 1] - gt[0];
+
+    let statistics = ch.iter().map(|(n, u, x, _)| stats(n, u, x)).collect();
+    let fatigue = ch
+        .iter()
+        .filter(|c| c.3)
+        .map(|(n, u, x, _)| {
+            let d = if n.starts_with('F') || n == "carrier_torque" {
+                counted_gear_s
+            } else {
+                counted_s
+            };
+            fatigue_of(n, u, x, d, a)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+
+    let edges = TorqueBins::Edges {
+        edges_n_m: a.torque_edges_n_m.clone(),
+    };
+    // The LDD of the carrier torque at the gear samples, with the rotor speed at those times.
+    let gear_speed = interpolate(&time[ka..], &speed_rad_s, gt);
+    let ldd = load_duration(gt, &carrier, Speed::Series(&gear_speed), &edges)
+        .map_err(crate::fatigue_error)?;
+    let whole = |lr: &LeftRight| -> Vec<Vec<f64>> {
+        (0..n_planets)
+            .map(|p| {
+                lr.left[p][kg..]
+                    .iter()
+                    .zip(&lr.right[p][kg..])
+                    .map(|(l, r)| l + r)
+                    .collect()
+            })
+            .collect()
+    };
+    let k_gamma_sun_planet = k_gamma_by_torque(&carrier, &whole(&gear.sun_planet_force_n), &edges)
+        .map_err(crate::fatigue_error)?;
+    let k_gamma_ring_planet =
+        k_gamma_by_torque(&carrier, &whole(&gear.ring_planet_force_n), &edges)
+            .map_err(crate::fatigue_error)?;
+    Ok((
+        CaseResult {
+            format: CASE_RESULT_FORMAT.into(),
+            campaign_hash: file.campaign_hash.clone(),
+            case: file.case.clone(),
+            counted_s,
+            statistics,
+            fatigue,
+            ldd,
+            k_gamma_sun_planet,
+            k_gamma_ring_planet,
+            warnings: scenario_warnings(s)?,
+        },
+        timing,
+    ))
+}
+
+/// The manifest `DIR/campaign.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// [`MANIFEST_FORMAT`].
+    pub format: String,
+    /// Hash of the resolved campaign.
+    pub hash: String,
+    /// The resolved campaign (base scenario embedded).
+    pub config: super::config::CampaignConfig,
+    /// The wind bins with their probabilities and hours.
+    pub bins: WindBins,
+    /// Every case.
+    pub cases: Vec<CaseSpec>,
+}
+
+/// Path of the manifest under `dir`.
+pub fn manifest_path(dir: &Path) -> PathBuf {
+    dir.join("campaign.json")
+}
+
+/// Path of the result of case `id` under `dir`.
+pub fn result_path(dir: &Path, id: &str) -> PathBuf {
+    dir.join("cases").join(format!("{id}.json"))
+}
+
+/// Read the manifest of `dir`.
+pub fn read_manifest(dir: &Path) -> Result<Manifest, StudyError> {
+    let path = manifest_path(dir);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        StudyError::io(
+            &path,
+            format!("{e} (is this a campaign folder? `windtrain campaign` or `plan` writes it)"),
+        )
+    })?;
+    serde_json::from_str(&text).map_err(|e| StudyError::Resume {
+        path: path.display().to_string(),
+        message: format!("not a campaign manifest ({e})"),
+    })
+}
+
+/// Prepare `dir` for the campaign: write its manifest, or check that the manifest there is the
+/// same campaign (then its finished cases are kept). A folder of another campaign is refused
+/// unless `overwrite`, which deletes its case results, plan and results first.
+pub fn prepare_folder(
+    c: &ResolvedCampaign,
+    dir: &Path,
+    overwrite: bool,
+) -> Result<Manifest, StudyError> {
+    let manifest = Manifest {
+        format: MANIFEST_FORMAT.into(),
+        hash: c.hash.clone(),
+        config: c.config.clone(),
+        bins: super::plan::bins(c)?,
+        cases: super::plan::cases(c)?,
+    };
+    let path = manifest_path(dir);
+    if path.exists() {
+        let same = read_manifest(dir)
+            .map(|m| m.hash == c.hash)
+            .unwrap_or(false);
+        if same {
+            return Ok(manifest);
+        }
+        if !overwrite {
+            return Err(StudyError::Resume {
+                path: path.display().to_string(),
+                message: "the folder holds a different campaign (its hash differs); use another --out folder or --overwrite to replace it".into(),
+            });
+        }
+        for sub in ["cases", "plan", "timing", "results"] {
+            let d = dir.join(sub);
+            if d.exists() {
+                std::fs::remove_dir_all(&d).map_err(|e| StudyError::io(&d, e))?;
+            }
+        }
+    } else if dir.join("cases").exists() && !overwrite {
+        return Err(StudyError::Resume {
+            path: dir.display().to_string(),
+            message: "the folder has case results but no campaign.json; use another --out folder or --overwrite".into(),
+        });
+    }
+    write_json(&path, &manifest)?;
+    Ok(manifest)
+}
+
+/// Write the campaign's manifest and one case file per case under `dir/plan/`; returns the case
+/// file paths in case order.
+pub fn plan(c: &ResolvedCampaign, dir: &Path, overwrite: bool) -> Result<Vec<PathBuf>, StudyError> {
+    prepare_folder(c, dir, overwrite)?;
+    case_files(c)?
+        .iter()
+        .map(|f| {
+            let p = plan_path(dir, &f.case.id);
+            write_json(&p, f)?;
+            Ok(p)
+        })
+        .collect()
+}
+
+/// A finished result of `file`'s case in `dir`, if there is one of the same campaign and case.
+pub fn finished(dir: &Path, file: &CaseFile) -> Option<CaseResult> {
+    let text = std::fs::read_to_string(result_path(dir, &file.case.id)).ok()?;
+    let r: CaseResult = serde_json::from_str(&text).ok()?;
+    (r.format == CASE_RESULT_FORMAT && r.campaign_hash == file.campaign_hash && r.case == file.case)
+        .then_some(r)
+}
+
+/// Run one case file into `dir/cases/` (a finished result of the same case is kept, unless
+/// `force`). A folder whose manifest belongs to another campaign is refused.
+pub fn run_case_into(
+    file: &CaseFile,
+    dir: &Path,
+    force: bool,
+    progress: &Progress,
+) -> Result<(CaseResult, bool), StudyError> {
+    if manifest_path(dir).exists() {
+        let m = read_manifest(dir)?;
+        if m.hash != file.campaign_hash {
+            return Err(StudyError::Resume {
+                path: manifest_path(dir).display().to_string(),
+                message: format!(
+                    "the folder holds campaign {} but the case file belongs to campaign {}",
+                    m.hash, file.campaign_hash
+                ),
+            });
+        }
+    }
+    if !force && let Some(r) = finished(dir, file) {
+        return Ok((r, false));
+    }
+    let err_path = error_path(dir, &file.case.id);
+    let (r, timing) = match run_case(file, progress) {
+        Ok(x) => x,
+        Err(e) if e.ends_a_sweep() => return Err(e),
+        Err(e) => {
+            write_json(
+                &err_path,
+                &CaseFailure {
+                    format: CASE_ERROR_FORMAT.into(),
+                    campaign_hash: file.campaign_hash.clone(),
+                    case: file.case.clone(),
+                    kind: e.kind(),
+                    message: e.to_string(),
+                },
+            )?;
+            return Err(e);
+        }
+    };
+    write_json(&result_path(dir, &file.case.id), &r)?;
+    write_json(
+        &dir.join("timing").join(format!("{}.json", file.case.id)),
+        &timing,
+    )?;
+    if err_path.exists() {
+        std::fs::remove_file(&err_path).map_err(|e| StudyError::io(&err_path, e))?;
+    }
+    Ok((r, true))
+}
+
+/// What a running campaign shows: cases done and total, the cases being run, time left.
+#[derive(Debug, Default)]
+pub struct CampaignStatus {
+    total: AtomicUsize,
+    done: AtomicUsize,
+    resumed: AtomicUsize,
+    failed: AtomicUsize,
+    running: Mutex<Vec<String>>,
+    started: Mutex<Option<Instant>>,
+}
+
+impl CampaignStatus {
+    /// A fresh status.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Cases in the campaign.
+    pub fn total(&self) -> usize {
+        self.total.load(Ordering::Relaxed)
+    }
+    /// Cases finished (including those kept from an earlier run).
+    pub fn done(&self) -> usize {
+        self.done.load(Ordering::Relaxed)
+    }
+    /// Cases kept from an earlier run.
+    pub fn resumed(&self) -> usize {
+        self.resumed.load(Ordering::Relaxed)
+    }
+    /// Cases that failed in this run (recorded, not counted as done).
+    pub fn failed(&self) -> usize {
+        self.failed.load(Ordering::Relaxed)
+    }
+    /// Ids of the cases being run now.
+    pub fn running(&self) -> Vec<String> {
+        self.running.lock().map(|g| g.clone()).unwrap_or_default()
+    }
+    /// Estimated time left, s (None before the first computed case finishes): the wall time so
+    /// far over the cases computed (finished or failed), times the cases left.
+    pub fn eta_s(&self) -> Option<f64> {
+        let t0 = (*self.started.lock().ok()?)?;
+        let computed = self.done() + self.failed() - self.resumed();
+        if computed == 0 {
+            return None;
+        }
+        let left = self.total().saturating_sub(self.done() + self.failed());
+        Some(t0.elapsed().as_secs_f64() / computed as f64 * left as f64)
+    }
+    /// One line: `cases 3/8 (2 kept), running b01-y00-s00, about 40 s left`.
+    pub fn line(&self) -> String {
+        let mut s = format!("cases {}/{}", self.done(), self.total());
+        if self.resumed() > 0 {
+            s.push_str(&format!(" ({} kept)", self.resumed()));
+        }
+        let d = self.detail();
+        if !d.is_empty() {
+            s.push_str(", ");
+            s.push_str(&d);
+        }
+        s
+    }
+    /// The line without the counts: `1 failed, running b01-y00-s00, about 40 s left` (empty
+    /// when there is nothing to say), for a bar that shows the counts itself.
+    pub fn detail(&self) -> String {
+        let mut parts = Vec::new();
+        if self.failed() > 0 {
+            parts.push(format!("{} failed", self.failed()));
+        }
+        let r = self.running();
+        if !r.is_empty() {
+            parts.push(format!("running {}", r.join(" ")));
+        }
+        if let Some(e) = self.eta_s() {
+            parts.push(format!("about {e:.0} s left"));
+        }
+        parts.join(", ")
+    }
+    fn set_running(&self, id: &str, on: bool) {
+        if let Ok(mut g) = self.running.lock() {
+            if on {
+                g.push(id.to_string());
+            } else {
+                g.retain(|x| x != id);
+            }
+        }
+    }
+}
+
+/// Run every case of the campaign into `dir` on the caller's rayon pool (see the module doc),
+/// keeping finished cases of the same campaign and retrying failed ones, then collect the
+/// results ([`super::collect::collect_with`]). A case that fails is recorded
+/// (`cases/<id>.error.json`) and the others go on; at the end the failures are an error listing
+/// them ([`StudyError::CasesFailed`]), unless `allow_incomplete`: then the results are collected
+/// over the finished cases and say which are missing. `progress` carries cancellation (cases
+/// already written stay) and the stages' step counts; `status` the case counts for display.
+pub fn run_campaign(
+    c: &ResolvedCampaign,
+    dir: &Path,
+    overwrite: bool,
+    allow_incomplete: bool,
+    progress: &Progress,
+    status: &CampaignStatus,
+) -> Result<super::collect::CampaignResults, StudyError> {
+    prepare_folder(c, dir, overwrite)?;
+    let files = case_files(c)?;
+    status.total.store(files.len(), Ordering::Relaxed);
+    if let Ok(mut g) = status.started.lock() {
+        *g = Some(Instant::now());
+    }
+    // Kept cases first, so the time-left estimate counts only computed ones.
+    let todo: Vec<&CaseFile> = files
+        .iter()
+        .filter(|f| {
+            let keep = finished(dir, f).is_some();
+            if keep {
+                status.done.fetch_add(1, Ordering::Relaxed);
+                status.resumed.fetch_add(1, Ordering::Relaxed);
+            }
+            !keep
+        })
+        .collect();
+    let failures: Mutex<Vec<(usize, String, String)>> = Mutex::new(Vec::new());
+    todo.par_iter()
+        .try_for_each(|f| -> Result<(), StudyError> {
+            progress.check()?;
+            status.set_running(&f.case.id, true);
+            let r = run_case_into(f, dir, true, progress);
+            status.set_running(&f.case.id, false);
+            match r {
+                Ok(_) => {
+                    status.done.fetch_add(1, Ordering::Relaxed);
+                }
+                Err(e) if e.ends_a_sweep() => return Err(e),
+                Err(e) => {
+                    status.failed.fetch_add(1, Ordering::Relaxed);
+                    if let Ok(mut g) = failures.lock() {
+                        g.push((f.case.index, f.case.id.clone(), e.to_string()));
+                    }
+                }
+            }
+            Ok(())
+        })?;
+    let mut failures = failures.into_inner().unwrap_or_default();
+    failures.sort();
+    if !failures.is_empty() && !allow_incomplete {
+        let list: Vec<(String, String)> = failures.into_iter().map(|(_, i, m)| (i, m)).collect();
+        return Err(StudyError::CasesFailed {
+            failed: list.len(),
+            total: files.len(),
+            list: format!(
+                "{} (records in {}; the finished cases are kept: fix and run again to retry the failed ones, or collect with allow-incomplete)",
+                failure_list(&list),
+                dir.join("cases").join("<id>.error.json").display()
+            ),
+        });
+    }
+    super::collect::collect_with(dir, allow_incomplete)
+}
