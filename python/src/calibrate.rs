@@ -174,6 +174,7 @@ pub fn calibrate<'py>(
     d.set_item("condition", c.condition)?;
     d.set_item("unique", c.unique)?;
     d.set_item("uniqueness", &c.uniqueness)?;
+    d.set_item("alternatives", to_py(py, &c.alternatives)?)?;
     d.set_item("feasible", c.feasible)?;
     d.set_item("verdict", &c.verdict)?;
     d.set_item("tolerance", c.tolerance)?;

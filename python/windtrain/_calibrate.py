@@ -27,7 +27,9 @@ class CalibrationResult:
     ``residuals`` map each target quantity to the value a fresh run of the calibrated scenario gives
     and to ``achieved - target`` (dimensionless). ``sensitivity`` is d target / d parameter at the
     solution (rows: targets, columns: parameters, per field unit). ``unique`` says whether the
-    targets determine the values (``uniqueness`` says why); ``feasible`` whether every target is met
+    targets determine the values (``uniqueness`` says why); ``alternatives`` lists the other
+    solutions the starts found that meet the targets as well, each a dict of path to value (the
+    mirror of a pin error, for example); ``feasible`` whether every target is met
     within ``tolerance`` (``verdict`` names the closest reachable values when not). ``scenario`` is
     the calibrated scenario (without the conditions), ``toml`` its text with the fit as a header.
     """
@@ -52,6 +54,7 @@ class CalibrationResult:
     scenario: Scenario
     toml: str
     cost: dict[str, float] = field(default_factory=dict)
+    alternatives: list[dict[str, float]] = field(default_factory=list)
 
     def sensitivity_frame(self) -> Any:
         """The sensitivity matrix as a pandas DataFrame (index: targets, columns: parameters)."""
@@ -149,4 +152,8 @@ def calibrate(
             k: float(d[k])
             for k in ("iterations", "starts", "simulations", "evaluations", "elapsed_s")
         },
+        alternatives=[
+            {p["path"]: float(v) for p, v in zip(d["parameters"], a["values"])}
+            for a in d["alternatives"]
+        ],
     )

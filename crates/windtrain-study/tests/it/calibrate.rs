@@ -274,3 +274,32 @@ fn bad_specs_name_the_field() {
     });
     assert!(e.contains("target"), "{e}");
 }
+
+#[test]
+fn the_mirror_solution_of_a_pin_error_is_listed() {
+    // One pin error on planet 1 and one target, the whole-planet ring SL (a maximum over the
+    // planets). An error +e on planet 1 raises its load by 2/3 c e; -2e lowers planet 1 and raises
+    // planets 2 and 3 by the same 2/3 c e, so both meet the target (exact for the linear model of
+    // equally spaced, identical planets; the default transmission errors, phased per planet,
+    // break it slightly, hence 5 % on the ratio). The calibration must name both.
+    let path = "gearbox.planet_position_error_m[0]";
+    let b = base();
+    let names = ["whole_rp"];
+    let values = forward(&b.with_values(&[(path.to_string(), 15e-6)]).unwrap(), &names).unwrap();
+    let spec = CalibrationSpec {
+        target: vec![target(names[0], values[0])],
+        free: vec![free(path, -1e-4, 1e-4, Some(5e-6))],
+        tolerance: 1e-7,
+        ..CalibrationSpec::default()
+    };
+    let c = calibrate(&b, &spec, &Progress::new()).unwrap();
+    assert!(c.feasible, "{}", c.verdict);
+    assert!(!c.unique, "{}", c.uniqueness);
+    let mut all: Vec<f64> = c.alternatives.iter().map(|a| a.values[0]).collect();
+    all.push(c.parameters[0].value);
+    let pos = all.iter().copied().filter(|v| *v > 0.0).fold(f64::NAN, f64::max);
+    let neg = all.iter().copied().filter(|v| *v < 0.0).fold(f64::NAN, f64::min);
+    assert!((pos - 15e-6).abs() < 0.01 * 15e-6, "{all:?}");
+    assert!((neg / pos + 2.0).abs() < 0.1, "{all:?}: ratio {}", neg / pos);
+    assert!(c.uniqueness.contains(path), "{}", c.uniqueness);
+}

@@ -27,23 +27,25 @@
 //! values are reported as such, never silently. [`calibrated_toml`] renders the calibrated
 //! scenario with a header of targets, fit and residuals.
 
-#![allow(clippy::needless_range_loop)] // index loops mirror the matrix formulas
+mod evaluator;
+mod fit;
+mod toml;
 
 use std::collections::HashMap;
 use std::path::Path;
 use std::time::Instant;
 
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use windtrain_core::{ConfigError, Progress, Validate};
-use windtrain_gear::loadsharing::LoadSharingAccumulator;
-use windtrain_gear::{
-    GearModel, GearSimConfig, MeshKind, PlanetSharing, Recorder, Sample, Side, TorqueSeries,
-};
+use windtrain_gear::{MeshKind, PlanetSharing, Side};
+
+use evaluator::{Evaluator, Problem};
+use fit::{Fit, halton, jacobian, levenberg_marquardt, singular_values};
+pub use toml::{calibrated_toml, write_calibrated};
 
 use crate::error::StudyError;
-use crate::pipeline::{AeroSeries, aero_stage, gear_stage};
+use crate::pipeline::{aero_stage, gear_stage};
 use crate::scenario::{Scenario, lookup};
 
 /// A quantity a calibration can target.
@@ -240,6 +242,16 @@ pub struct TargetFit {
     pub predicted: f64,
 }
 
+/// Another set of parameter values that meets the targets (a solution the starts found besides
+/// the reported one).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Alternative {
+    /// The values, in the order of [`Calibration::parameters`] (field units).
+    pub values: Vec<f64>,
+    /// Largest |residual| over the targets (superposed prediction), dimensionless.
+    pub max_residual: f64,
+}
+
 /// The result of a calibration.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Calibration {
@@ -261,8 +273,12 @@ pub struct Calibration {
     pub condition: f64,
     /// Whether the fitted values are determined by the targets (locally unique).
     pub unique: bool,
-    /// Why the solution is or is not unique, in words.
+    /// Why the solution is or is not unique, in words (naming the other solutions found).
     pub uniqueness: String,
+    /// Other solutions that meet every target within the tolerance from other starting points,
+    /// each distinct from the reported one and from each other (e.g. the mirror of a pin error:
+    /// +e on one planet and -2e on the others give the same maximum over planets).
+    pub alternatives: Vec<Alternative>,
     /// Whether every target is met within the tolerance.
     pub feasible: bool,
     /// In words: met, or infeasible with the closest reachable values.
@@ -530,435 +546,6 @@ fn check_spec(
     Ok((quantities, params))
 }
 
-// ---------------------------------------------------------------------------------------------
-// Evaluation
-
-/// Mesh forces at every integration step.
-#[derive(Default)]
-struct ForceRecorder {
-    time_s: Vec<f64>,
-    force: Vec<f64>,
-    meshes: usize,
-}
-
-impl Recorder for ForceRecorder {
-    fn start(&mut self, model: &GearModel, samples: usize) {
-        self.meshes = model.layout.meshes();
-        self.time_s = Vec::with_capacity(samples);
-        self.force = Vec::with_capacity(samples * self.meshes);
-    }
-    fn record(&mut self, _: &GearModel, s: &Sample<'_>) {
-        self.time_s.push(s.time_s);
-        self.force.extend_from_slice(s.mesh_force_n);
-    }
-}
-
-/// Forces of one set of re-simulated parameter values: the response with the free amplitudes at
-/// zero and one response per unit amplitude.
-struct Basis {
-    layout: windtrain_gear::Layout,
-    time_s: Vec<f64>,
-    window_from_s: f64,
-    f0: Vec<f64>,
-    /// Per unit amplitude, (F_unit - F_0) / unit.
-    g: Vec<Vec<f64>>,
-    nominal_torque_n_m: f64,
-    mean_torque_n_m: f64,
-}
-
-struct Evaluator<'a> {
-    base: Scenario,
-    params: &'a [Param],
-    quantities: &'a [Quantity],
-    aero: Option<AeroSeries>,
-    cache: Vec<(Vec<u64>, std::sync::Arc<Basis>)>,
-    simulations: usize,
-    evaluations: usize,
-    progress: &'a Progress,
-}
-
-impl Evaluator<'_> {
-    /// One gear run with every step recorded.
-    fn simulate(
-        &self,
-        values: &[(String, f64)],
-    ) -> Result<(ForceRecorder, windtrain_gear::Layout, f64, f64), StudyError> {
-        let s = self.base.with_values(values)?;
-        let owned;
-        let aero = match &self.aero {
-            Some(a) => a,
-            None => {
-                owned = aero_stage(&s, self.progress)?.0;
-                &owned
-            }
-        };
-        let cfg = s.stage_configs()?;
-        let model = GearModel::new(&cfg.gearbox)?;
-        let torque = TorqueSeries {
-            time_s: aero.time_s.clone(),
-            torque_n_m: aero.hub_torque_n_m.clone(),
-        };
-        let sim = every_step(&model, &cfg.gear_solver)?;
-        let mut rec = ForceRecorder::default();
-        let it = windtrain_gear::integrate(&model, &torque, &sim, self.progress, None, &mut rec)?;
-        Ok((
-            rec,
-            model.layout,
-            model.config.nominal_carrier_torque_n_m(),
-            it.window_mean_torque_n_m,
-        ))
-    }
-
-    fn basis(&mut self, p: &[f64]) -> Result<std::sync::Arc<Basis>, StudyError> {
-        let key: Vec<u64> = self
-            .params
-            .iter()
-            .zip(p)
-            .map(|(q, v)| if q.linear { 0 } else { v.to_bits() })
-            .collect();
-        if let Some((_, b)) = self.cache.iter().find(|(k, _)| *k == key) {
-            return Ok(b.clone());
-        }
-        // Runs: 0 = amplitudes at zero; then one per amplitude parameter at its unit value.
-        let fixed: Vec<(String, f64)> = self
-            .params
-            .iter()
-            .zip(p)
-            .map(|(q, v)| (q.path.clone(), if q.linear { 0.0 } else { *v }))
-            .collect();
-        let mut runs = vec![fixed.clone()];
-        let lin: Vec<usize> = (0..self.params.len())
-            .filter(|&j| self.params[j].linear)
-            .collect();
-        for &j in &lin {
-            let mut v = fixed.clone();
-            v[j].1 = self.params[j].unit();
-            runs.push(v);
-        }
-        let this = &*self;
-        let results: Vec<_> = runs.par_iter().map(|v| this.simulate(v)).collect();
-        self.simulations += results.len();
-        let mut results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
-        let (r0, layout, nominal, mean_torque) = results.remove(0);
-        let g = results
-            .into_iter()
-            .zip(&lin)
-            .map(|((r, ..), &j)| {
-                let unit = self.params[j].unit();
-                r.force
-                    .iter()
-                    .zip(&r0.force)
-                    .map(|(a, b)| (a - b) / unit)
-                    .collect()
-            })
-            .collect();
-        let sim = self.base.stage_configs()?.gear_solver;
-        let dt = r0.time_s.get(1).copied().unwrap_or(1.0) - r0.time_s[0];
-        let b = std::sync::Arc::new(Basis {
-            layout,
-            window_from_s: sim.transient_s - 1e-12 * dt,
-            time_s: r0.time_s,
-            f0: r0.force,
-            g,
-            nominal_torque_n_m: nominal,
-            mean_torque_n_m: mean_torque,
-        });
-        if self.cache.len() >= 4 {
-            self.cache.remove(0);
-        }
-        self.cache.push((key, b.clone()));
-        Ok(b)
-    }
-
-    /// The target quantities at parameter values `p` (field units).
-    fn eval(&mut self, p: &[f64]) -> Result<Vec<f64>, StudyError> {
-        self.progress.check()?;
-        self.evaluations += 1;
-        let b = self.basis(p)?;
-        let amps: Vec<f64> = self
-            .params
-            .iter()
-            .zip(p)
-            .filter(|(q, _)| q.linear)
-            .map(|(_, v)| *v)
-            .collect();
-        if b.mean_torque_n_m <= windtrain_gear::simulate::MIN_LOAD_FRACTION * b.nominal_torque_n_m {
-            return Err(StudyError::Data(format!(
-                "the calibration runs carry no net load (mean carrier torque {:.3e} N m)",
-                b.mean_torque_n_m
-            )));
-        }
-        let nm = b.layout.meshes();
-        let mut acc = LoadSharingAccumulator::new(&b.layout);
-        let mut f = vec![0.0; nm];
-        for (k, &t) in b.time_s.iter().enumerate() {
-            if t < b.window_from_s {
-                continue;
-            }
-            let i0 = k * nm;
-            f.copy_from_slice(&b.f0[i0..i0 + nm]);
-            for (a, g) in amps.iter().zip(&b.g) {
-                for (fi, gi) in f.iter_mut().zip(&g[i0..i0 + nm]) {
-                    *fi += a * gi;
-                }
-            }
-            acc.add(t, &f);
-        }
-        let (ls, ps) = acc.finish().ok_or_else(|| {
-            StudyError::Data(
-                "no loaded step in the load-sharing window of a calibration run".into(),
-            )
-        })?;
-        Ok(self.quantities.iter().map(|q| q.of(&ls, &ps)).collect())
-    }
-}
-
-/// The integrator settings that record every step of the run `sim` describes (the same step).
-fn every_step(model: &GearModel, sim: &GearSimConfig) -> Result<GearSimConfig, StudyError> {
-    let dt_out = 1.0 / sim.output_rate_hz;
-    let target = match sim.step_s {
-        Some(h) => h,
-        None => sim.step_margin * windtrain_gear::stability_limit(model)?.limit_s,
-    };
-    let per_out = ((dt_out / target) * (1.0 - 1e-12)).ceil().max(1.0);
-    let h = dt_out / per_out;
-    let mut s = sim.clone();
-    s.step_s = Some(h);
-    s.output_rate_hz = 1.0 / h;
-    Ok(s)
-}
-
-// ---------------------------------------------------------------------------------------------
-// Small dense linear algebra (a handful of parameters)
-
-/// Solve A x = b (n x n, row-major) by Gaussian elimination with partial pivoting.
-fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Option<Vec<f64>> {
-    let n = b.len();
-    for c in 0..n {
-        let p = (c..n).max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))?;
-        if a[p][c].abs() < 1e-300 {
-            return None;
-        }
-        a.swap(c, p);
-        b.swap(c, p);
-        for r in c + 1..n {
-            let f = a[r][c] / a[c][c];
-            for k in c..n {
-                a[r][k] -= f * a[c][k];
-            }
-            b[r] -= f * b[c];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for r in (0..n).rev() {
-        let s: f64 = (r + 1..n).map(|k| a[r][k] * x[k]).sum();
-        x[r] = (b[r] - s) / a[r][r];
-    }
-    Some(x)
-}
-
-/// Singular values of J (m x n), largest first, from the Jacobi eigenvalues of J^T J.
-fn singular_values(j: &[Vec<f64>], n: usize) -> Vec<f64> {
-    let mut a = vec![vec![0.0; n]; n];
-    for r in 0..n {
-        for c in 0..n {
-            a[r][c] = j.iter().map(|row| row[r] * row[c]).sum();
-        }
-    }
-    for _ in 0..100 {
-        let mut off = 0.0;
-        for p in 0..n {
-            for q in p + 1..n {
-                off += a[p][q] * a[p][q];
-                if a[p][q].abs() < 1e-300 {
-                    continue;
-                }
-                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
-                let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-                let t = if theta == 0.0 { 1.0 } else { t };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let s = t * c;
-                for k in 0..n {
-                    let (akp, akq) = (a[k][p], a[k][q]);
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
-                }
-                for k in 0..n {
-                    let (apk, aqk) = (a[p][k], a[q][k]);
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
-                }
-            }
-        }
-        if off < 1e-30 {
-            break;
-        }
-    }
-    let mut sv: Vec<f64> = (0..n).map(|i| a[i][i].max(0.0).sqrt()).collect();
-    sv.sort_by(|x, y| y.total_cmp(x));
-    sv
-}
-
-// ---------------------------------------------------------------------------------------------
-// The iteration
-
-struct Fit {
-    u: Vec<f64>,
-    u_start: Vec<f64>,
-    r: Vec<f64>,
-    cost: f64,
-    iterations: usize,
-}
-
-fn cost_of(r: &[f64]) -> f64 {
-    r.iter().map(|x| x * x).sum()
-}
-
-struct Problem<'a, 'b> {
-    ev: &'b mut Evaluator<'a>,
-    targets: Vec<f64>,
-}
-
-impl Problem<'_, '_> {
-    fn p_of(&self, u: &[f64]) -> Vec<f64> {
-        self.ev
-            .params
-            .iter()
-            .zip(u)
-            .map(|(q, u)| q.value_at(*u))
-            .collect()
-    }
-    fn residual(&mut self, u: &[f64]) -> Result<Vec<f64>, StudyError> {
-        let p = self.p_of(u);
-        let v = self.ev.eval(&p)?;
-        Ok(v.iter().zip(&self.targets).map(|(a, t)| a - t).collect())
-    }
-    /// Forward-difference Jacobian d r / d u (backward at the upper bound).
-    fn jacobian(&mut self, u: &[f64], r: &[f64]) -> Result<Vec<Vec<f64>>, StudyError> {
-        let n = u.len();
-        let m = r.len();
-        let mut j = vec![vec![0.0; n]; m];
-        for c in 0..n {
-            let d = if self.ev.params[c].linear { 1e-6 } else { 1e-4 };
-            let d = if u[c] + d > 1.0 { -d } else { d };
-            let mut v = u.to_vec();
-            v[c] += d;
-            let rv = self.residual(&v)?;
-            for k in 0..m {
-                j[k][c] = (rv[k] - r[k]) / d;
-            }
-        }
-        Ok(j)
-    }
-
-    fn levenberg_marquardt(
-        &mut self,
-        u0: Vec<f64>,
-        max_it: usize,
-        tol: f64,
-    ) -> Result<Fit, StudyError> {
-        let n = u0.len();
-        let mut u = u0.clone();
-        let mut r = self.residual(&u)?;
-        let mut cost = cost_of(&r);
-        let mut lambda = 1e-3;
-        let mut it = 0;
-        while it < max_it {
-            if r.iter().all(|x| x.abs() <= 1e-3 * tol) {
-                break;
-            }
-            it += 1;
-            let j = self.jacobian(&u, &r)?;
-            let mut a = vec![vec![0.0; n]; n];
-            let mut g = vec![0.0; n];
-            for p in 0..n {
-                for q in 0..n {
-                    a[p][q] = j.iter().map(|row| row[p] * row[q]).sum();
-                }
-                g[p] = j.iter().zip(&r).map(|(row, rk)| row[p] * rk).sum();
-            }
-            // Active bounds: a parameter on a bound whose descent direction points outside is held.
-            let free: Vec<usize> = (0..n)
-                .filter(|&p| !((u[p] <= 0.0 && g[p] > 0.0) || (u[p] >= 1.0 && g[p] < 0.0)))
-                .collect();
-            if free.is_empty() {
-                break;
-            }
-            let mut accepted = false;
-            while lambda < 1e12 {
-                let mut aa = vec![vec![0.0; free.len()]; free.len()];
-                let mut bb = vec![0.0; free.len()];
-                for (x, &p) in free.iter().enumerate() {
-                    for (y, &q) in free.iter().enumerate() {
-                        aa[x][y] = a[p][q];
-                    }
-                    aa[x][x] += lambda * a[p][p].max(1e-12);
-                    bb[x] = -g[p];
-                }
-                let Some(step) = solve(aa, bb) else {
-                    lambda *= 4.0;
-                    continue;
-                };
-                let mut un = u.clone();
-                for (x, &p) in free.iter().enumerate() {
-                    un[p] = (u[p] + step[x]).clamp(0.0, 1.0);
-                }
-                let moved = un
-                    .iter()
-                    .zip(&u)
-                    .map(|(a, b)| (a - b).abs())
-                    .fold(0.0, f64::max);
-                if moved < 1e-12 {
-                    lambda *= 4.0;
-                    continue;
-                }
-                let rn = self.residual(&un)?;
-                let cn = cost_of(&rn);
-                if cn < cost {
-                    u = un;
-                    r = rn;
-                    let improvement = cost - cn;
-                    cost = cn;
-                    lambda = (lambda / 3.0).max(1e-9);
-                    accepted = true;
-                    if improvement < 1e-14 * cost.max(1e-30) {
-                        it = max_it;
-                    }
-                    break;
-                }
-                lambda *= 4.0;
-            }
-            if !accepted {
-                break;
-            }
-        }
-        Ok(Fit {
-            u,
-            u_start: u0,
-            r,
-            cost,
-            iterations: it,
-        })
-    }
-}
-
-/// Deterministic, well-spread points in [0, 1]^n (Halton sequence, bases 2, 3, 5, ...).
-fn halton(i: usize, n: usize) -> Vec<f64> {
-    const PRIMES: [usize; 12] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37];
-    (0..n)
-        .map(|d| {
-            let b = PRIMES[d % PRIMES.len()];
-            let (mut f, mut r, mut k) = (1.0, 0.0, i + 1);
-            while k > 0 {
-                f /= b as f64;
-                r += f * (k % b) as f64;
-                k /= b;
-            }
-            r
-        })
-        .collect()
-}
-
 /// Calibrate `base` to `spec` (see the module documentation). Gear runs go to the caller's rayon
 /// pool; `progress` cancels between and inside runs.
 pub fn calibrate(
@@ -999,16 +586,7 @@ pub fn calibrate(
             )
         })
         .collect();
-    let mut ev = Evaluator {
-        base: cond.clone(),
-        params: &params,
-        quantities: &quantities,
-        aero,
-        cache: Vec::new(),
-        simulations: 0,
-        evaluations: 0,
-        progress,
-    };
+    let mut ev = Evaluator::new(cond.clone(), &params, &quantities, aero, progress);
     let targets: Vec<f64> = spec.target.iter().map(|t| t.value).collect();
     let all_linear = params.iter().all(|p| p.linear);
     let n = params.len();
@@ -1024,7 +602,7 @@ pub fn calibrate(
     };
     let mut fits = Vec::new();
     for s in &starts {
-        fits.push(prob.levenberg_marquardt(s.clone(), spec.max_iterations, spec.tolerance)?);
+        fits.push(levenberg_marquardt(&mut prob, s.clone(), spec.max_iterations, spec.tolerance)?);
     }
     let best_i = (0..fits.len())
         .min_by(|&a, &b| fits[a].cost.total_cmp(&fits[b].cost))
@@ -1032,15 +610,23 @@ pub fn calibrate(
     let best = &fits[best_i];
     // Another start that meets the targets as well but elsewhere: the solution is not unique.
     let met = |f: &Fit| f.r.iter().all(|x| x.abs() <= spec.tolerance);
-    let elsewhere = fits
-        .iter()
-        .any(|f| met(f) && met(best) && f.u.iter().zip(&best.u).any(|(a, b)| (a - b).abs() > 1e-2));
+    let distinct = |a: &[f64], b: &[f64]| a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1e-2);
+    let mut others: Vec<&Fit> = Vec::new();
+    if met(best) {
+        for f in &fits {
+            if met(f) && distinct(&f.u, &best.u) && others.iter().all(|o| distinct(&f.u, &o.u)) {
+                others.push(f);
+            }
+        }
+    }
+    let elsewhere = !others.is_empty();
     let u = best.u.clone();
-    let j = prob.jacobian(&u, &best.r)?;
+    let jm = jacobian(&mut prob, &u, &best.r)?;
+    let j: Vec<Vec<f64>> = jm.row_iter().map(|row| row.iter().copied().collect()).collect();
     let p_best = prob.p_of(&u);
     let predicted: Vec<f64> = best.r.iter().zip(&targets).map(|(r, t)| r + t).collect();
     let m = targets.len();
-    let sv = singular_values(&j, n);
+    let sv = singular_values(&jm);
     let smax = sv.first().copied().unwrap_or(0.0);
     let rank = sv.iter().filter(|&&s| s > 1e-8 * smax && s > 0.0).count();
     let condition = if rank == n && rank > 0 {
@@ -1078,7 +664,22 @@ pub fn calibrate(
     } else if elsewhere {
         (
             false,
-            "not unique: another starting point met the targets with different values".to_string(),
+            format!(
+                "not unique: {} other solution(s) met the targets from other starting points: {}",
+                others.len(),
+                others
+                    .iter()
+                    .map(|f| {
+                        params
+                            .iter()
+                            .zip(&f.u)
+                            .map(|(q, u)| format!("{} = {:.6e}", q.path, q.value_at(*u)))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    })
+                    .collect::<Vec<_>>()
+                    .join("; ")
+            ),
         )
     } else if condition > 1e8 {
         (
@@ -1095,6 +696,14 @@ pub fn calibrate(
             ),
         )
     };
+
+    let alternatives: Vec<Alternative> = others
+        .iter()
+        .map(|f| Alternative {
+            values: params.iter().zip(&f.u).map(|(q, u)| q.value_at(*u)).collect(),
+            max_residual: f.r.iter().fold(0.0, |a: f64, r| a.max(r.abs())),
+        })
+        .collect();
 
     // The calibrated scenario, checked by a fresh run under the conditions (normal output rate).
     let values: Vec<(String, f64)> = params
@@ -1198,6 +807,7 @@ pub fn calibrate(
         condition,
         unique,
         uniqueness,
+        alternatives,
         feasible,
         verdict,
         tolerance: spec.tolerance,
@@ -1209,97 +819,6 @@ pub fn calibrate(
         elapsed_s: t0.elapsed().as_secs_f64(),
         scenario,
     })
-}
-
-/// The calibrated scenario as TOML, opened by a comment block with the targets, the conditions,
-/// the fitted values, the residuals and the uniqueness verdict.
-pub fn calibrated_toml(c: &Calibration, title: &str) -> Result<String, StudyError> {
-    let mut h = String::new();
-    let line = |h: &mut String, s: &str| {
-        for l in s.lines() {
-            h.push_str("# ");
-            h.push_str(l);
-            h.push('\n');
-        }
-    };
-    line(&mut h, title);
-    line(
-        &mut h,
-        &format!(
-            "Written by windtrain {} calibrate.",
-            env!("CARGO_PKG_VERSION")
-        ),
-    );
-    line(
-        &mut h,
-        "Targets (achieved by a fresh run of this file under the conditions):",
-    );
-    for t in &c.targets {
-        line(
-            &mut h,
-            &format!(
-                "  {:<9} target {:.5}  achieved {:.5}  residual {:+.2e}",
-                t.quantity, t.target, t.achieved, t.residual
-            ),
-        );
-    }
-    line(
-        &mut h,
-        "Conditions of the target runs (not set in this file):",
-    );
-    for c in &c.conditions {
-        line(&mut h, &format!("  {c}"));
-    }
-    if c.conditions.is_empty() {
-        line(&mut h, "  (none)");
-    }
-    line(&mut h, "Fitted parameters:");
-    for p in &c.parameters {
-        line(
-            &mut h,
-            &format!(
-                "  {} = {:.6e}  (bounds {:e} .. {:e}{}{})",
-                p.path,
-                p.value,
-                p.lower,
-                p.upper,
-                if p.at_bound { ", ON A BOUND" } else { "" },
-                if p.superposed {
-                    ", by superposition"
-                } else {
-                    ""
-                }
-            ),
-        );
-    }
-    line(&mut h, &format!("Fit: {}", c.verdict));
-    line(&mut h, &format!("Uniqueness: {}", c.uniqueness));
-    line(
-        &mut h,
-        "Sensitivity d target / d parameter (per field unit):",
-    );
-    for (t, row) in c.targets.iter().zip(&c.sensitivity) {
-        line(
-            &mut h,
-            &format!(
-                "  {:<9} {}",
-                t.quantity,
-                row.iter()
-                    .map(|v| format!("{v:+.4e}"))
-                    .collect::<Vec<_>>()
-                    .join("  ")
-            ),
-        );
-    }
-    let body = windtrain_core::to_string(&c.scenario, windtrain_core::ConfigFormat::Toml)?;
-    Ok(format!("{h}\n{body}"))
-}
-
-/// Write the calibrated scenario (TOML with the header of [`calibrated_toml`]) whole, through
-/// `windtrain_core::fsio`.
-pub fn write_calibrated(c: &Calibration, path: &Path, title: &str) -> Result<(), StudyError> {
-    let text = calibrated_toml(c, title)?;
-    windtrain_core::fsio::write_atomic(path, text.as_bytes()).map_err(|e| StudyError::io(path, e))
 }
 
 /// Read a calibration spec (TOML or JSON) onto the defaults, strictly (unknown keys are errors
