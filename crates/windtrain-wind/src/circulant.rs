@@ -73,6 +73,19 @@ impl Embedding {
         data: &mut [Complex64],
         progress: &Progress,
     ) -> Result<(), Cancelled> {
+        self.fft2_leading_checked(data, self.mz, progress)
+    }
+
+    /// [`Embedding::fft2_checked`] where only the first `cols` columns (z indices) of the result
+    /// are wanted: every row is transformed along z, then only those columns along y (the others
+    /// are left half-transformed). The wanted entries are bit-identical to the full transform's,
+    /// since each column's transform is the same arithmetic either way.
+    pub fn fft2_leading_checked(
+        &self,
+        data: &mut [Complex64],
+        cols: usize,
+        progress: &Progress,
+    ) -> Result<(), Cancelled> {
         let (my, mz) = (self.my, self.mz);
         let mut scratch = vec![Complex64::new(0.0, 0.0); self.fz.get_inplace_scratch_len()];
         for row in data.chunks_exact_mut(mz) {
@@ -81,7 +94,7 @@ impl Embedding {
         }
         let mut col = vec![Complex64::new(0.0, 0.0); my];
         let mut scratch = vec![Complex64::new(0.0, 0.0); self.fy.get_inplace_scratch_len()];
-        for j in 0..mz {
+        for j in 0..cols.min(mz) {
             progress.check()?;
             for i in 0..my {
                 col[i] = data[i * mz + j];

@@ -50,10 +50,7 @@ impl Coherence {
                 let [cy, cz] = PAPER_DECAY[c];
                 (-f_hz * (cy * dy_m).hypot(cz * dz_m) / u).exp()
             }
-            CoherenceModel::Iec => {
-                let r = dy_m.hypot(dz_m);
-                (-12.0 * (f_hz * r / u).hypot(0.12 * r / self.iec_length_m[c])).exp()
-            }
+            CoherenceModel::Iec => self.iec_gamma(c, f_hz, dy_m.hypot(dz_m)),
             CoherenceModel::None => {
                 if dy_m == 0.0 && dz_m == 0.0 {
                     1.0
@@ -62,6 +59,13 @@ impl Coherence {
                 }
             }
         }
+    }
+
+    /// IEC co-coherence of component `c` at `f_hz` for the separation distance `r_m`, m (what
+    /// [`Coherence::gamma`] computes for the IEC model after r = hypot(dy, dz)).
+    pub fn iec_gamma(&self, c: usize, f_hz: f64, r_m: f64) -> f64 {
+        let c = c.min(2);
+        (-12.0 * (f_hz * r_m / self.speed_m_s).hypot(0.12 * r_m / self.iec_length_m[c])).exp()
     }
 
     /// For the separable model: the 1-D factor along y (`axis` 0) or z (`axis` 1) for separation `d_m`.

@@ -25,25 +25,55 @@ pub fn cholesky_checked(
     let mut l = vec![0.0; n * n];
     for j in 0..n {
         progress.check()?;
-        for i in j..n {
-            let (ri, rj) = (&l[i * n..i * n + j], &l[j * n..j * n + j]);
-            let mut s = a[i * n + j];
-            for (x, y) in ri.iter().zip(rj) {
-                s -= x * y;
-            }
-            if i == j {
-                if s.is_nan() || s <= 0.0 || !s.is_finite() {
-                    return Ok(None);
+        let [s] = row_dots::<1>(&l, n, j, j, [a[j * n + j]]);
+        if s.is_nan() || s <= 0.0 || !s.is_finite() {
+            return Ok(None);
+        }
+        let d = s.sqrt();
+        l[j * n + j] = d;
+        // The rows below in blocks: independent accumulators keep the FPU busy (one dot product
+        // alone waits on each subtraction); every sum still runs over k in order, so the factor is
+        // bit-identical to the one-row-at-a-time loop.
+        let mut i = j + 1;
+        while i < n {
+            let r = (n - i).min(DOT_BLOCK);
+            if r == DOT_BLOCK {
+                let s =
+                    row_dots::<DOT_BLOCK>(&l, n, i, j, std::array::from_fn(|t| a[(i + t) * n + j]));
+                for (t, s) in s.into_iter().enumerate() {
+                    l[(i + t) * n + j] = flush_tiny(s / d);
                 }
-                l[j * n + j] = s.sqrt();
             } else {
-                let v = s / l[j * n + j];
-                // Flush tiny values: they carry no information and would be subnormal.
-                l[i * n + j] = if v.abs() < 1e-150 { 0.0 } else { v };
+                for t in i..i + r {
+                    let [s] = row_dots::<1>(&l, n, t, j, [a[t * n + j]]);
+                    l[t * n + j] = flush_tiny(s / d);
+                }
             }
+            i += r;
         }
     }
     Ok(Some(l))
+}
+
+/// Rows factored together in [`cholesky_checked`] (eight independent sums).
+const DOT_BLOCK: usize = 8;
+
+/// `init[t] - sum_k l[i + t][k] l[j][k]` over k < j, each sum in increasing k (row-major `l`).
+fn row_dots<const R: usize>(l: &[f64], n: usize, i: usize, j: usize, init: [f64; R]) -> [f64; R] {
+    let rj = &l[j * n..j * n + j];
+    let rows: [&[f64]; R] = std::array::from_fn(|t| &l[(i + t) * n..(i + t) * n + j]);
+    let mut s = init;
+    for (k, &y) in rj.iter().enumerate() {
+        for t in 0..R {
+            s[t] -= rows[t][k] * y;
+        }
+    }
+    s
+}
+
+/// Flush tiny values: they carry no information and would be subnormal.
+fn flush_tiny(v: f64) -> f64 {
+    if v.abs() < 1e-150 { 0.0 } else { v }
 }
 
 /// Cholesky with diagonal jitter as a repair: tries `a`, then `a + eps I` for eps = 1e-12 .. 1e-6.

@@ -77,7 +77,9 @@ pub fn memory_estimate_bytes(cfg: &WindConfig, threads: usize) -> f64 {
     let kmax = k_max(cfg.n_steps()) as f64;
     let output = 3.0 * nt * n * 4.0;
     let spectral = 3.0 * kmax * n * 8.0;
-    let fft_temp = n * nt * 4.0 + threads as f64 * nt * 24.0;
+    // The point series, and per thread a block of FFT inputs (nt / 2 + 1 Complex64 each) and one
+    // output (nt f64).
+    let fft_temp = n * nt * 4.0 + threads as f64 * nt * (8.0 * POINT_BLOCK as f64 + 8.0);
     let per_thread = match choose_path(cfg) {
         SynthesisPath::Dense => 5.0 * n * n * 8.0,
         SynthesisPath::Circulant => 16.0 * 4.0 * n * 16.0,
@@ -104,6 +106,29 @@ fn try_filled<T: Clone>(n: usize, value: T, est: f64, limit: f64) -> Result<Vec<
     v.resize(n, value);
     Ok(v)
 }
+
+/// A zero-filled vector of `n` values, or `TooLarge` when the allocator refuses it. The
+/// allocation is probed fallibly first and then made zeroed (`vec!` of a zero primitive asks the
+/// allocator for zeroed pages), so the buffers the synthesis overwrites anyway are not written
+/// twice.
+fn try_zeroed<T: Clone + Default>(n: usize, est: f64, limit: f64) -> Result<Vec<T>, WindError> {
+    let mut probe: Vec<T> = Vec::new();
+    probe
+        .try_reserve_exact(n)
+        .map_err(|_| WindError::TooLarge {
+            estimate_mib: est / 1048576.0,
+            limit_mib: limit / 1048576.0,
+        })?;
+    drop(probe);
+    Ok(vec![T::default(); n])
+}
+
+/// Points per inverse-FFT task of the time-series stage (a 64-byte cache line of `Complex32`
+/// holds 8 points' coefficients).
+const POINT_BLOCK: usize = 8;
+
+/// Time steps per transposition tile (16 f32 = one 64-byte cache line of a point's series).
+const TIME_TILE: usize = 16;
 
 fn memory_limit_bytes(cfg: &WindConfig) -> f64 {
     if cfg.memory_limit_mib > 0.0 {
@@ -152,6 +177,9 @@ struct Setup {
     seed: u64,
     path: SynthesisPath,
     embeddings: Vec<Embedding>,
+    /// IEC coherence only: per embedding, the separation hypot(a dy, b dz), m, of every folded
+    /// lag (a, b), row-major with mz / 2 + 1 columns (frequency-independent, so computed once).
+    iec_distance: Option<Vec<Vec<f64>>>,
     /// Points besides the grid [y, z], m (hub, tower), numbered after the grid's ny nz.
     extra: Vec<[f64; 2]>,
 }
@@ -403,24 +431,35 @@ impl Setup {
         info: &mut FreqInfo,
         progress: &Progress,
     ) -> Result<Option<[Vec<Complex64>; 3]>, Cancelled> {
-        // The smallest torus whose eigenvalues are all non-negative at this frequency.
+        // The smallest torus whose eigenvalues are all non-negative at this frequency. A torus
+        // is given up at its first failing component (the others would not be used).
         let mut found = None;
-        for (level, e) in self.embeddings.iter().enumerate() {
-            let lam: Vec<Vec<f64>> = (0..3)
-                .map(|c| {
-                    e.eigenvalues_checked(
+        'levels: for (level, e) in self.embeddings.iter().enumerate() {
+            let mut lam: Vec<Vec<f64>> = Vec::with_capacity(3);
+            for c in 0..3 {
+                let l = match (&self.iec_distance, self.coherence.model) {
+                    (Some(dist), CoherenceModel::Iec) => {
+                        let (dist, hz) = (&dist[level], e.mz / 2 + 1);
+                        e.eigenvalues_checked(
+                            |a, b| self.floor(self.coherence.iec_gamma(c, f, dist[a * hz + b])),
+                            progress,
+                        )?
+                    }
+                    _ => e.eigenvalues_checked(
                         |a, b| {
                             let (dy, dz) = (a as f64 * self.dy, b as f64 * self.dz);
                             self.floor(self.coherence.gamma(c, f, dy, dz))
                         },
                         progress,
-                    )
-                })
-                .collect::<Result<_, _>>()?;
-            if lam.iter().all(|l| min_eigenvalue(l) >= NEGATIVE_TOLERANCE) {
-                found = Some((level, e, lam));
-                break;
+                    )?,
+                };
+                if min_eigenvalue(&l) < NEGATIVE_TOLERANCE {
+                    continue 'levels;
+                }
+                lam.push(l);
             }
+            found = Some((level, e, lam));
+            break;
         }
         let Some((level, e, lam)) = found else {
             return Ok(None);
@@ -445,7 +484,8 @@ impl Setup {
         let mut out: [Vec<Complex64>; 3] = [Vec::new(), Vec::new(), Vec::new()];
         for (ci, x) in [xa, xv, &eta[..]].iter().enumerate() {
             let mut v: Vec<Complex64> = x.iter().zip(&sq[ci]).map(|(a, s)| a * *s).collect();
-            e.fft2_checked(&mut v, progress)?;
+            // Only the grid's nz leading columns of the torus are kept.
+            e.fft2_leading_checked(&mut v, nz, progress)?;
             let mut o = vec![Complex64::new(0.0, 0.0); ny * nz];
             for iy in 0..ny {
                 o[iy * nz..(iy + 1) * nz].copy_from_slice(&v[iy * e.mz..iy * e.mz + nz]);
@@ -509,24 +549,42 @@ fn make_setup(cfg: &WindConfig, grid: &Grid) -> Setup {
     let (ny, nz) = (grid.ny(), grid.nz());
     let nt = cfg.n_steps();
     let path = choose_path(cfg);
+    let embeddings_of = if path == SynthesisPath::Circulant {
+        embeddings(ny, nz)
+    } else {
+        Vec::new()
+    };
+    let (dy, dz) = (
+        cfg.grid_width_m / (ny - 1) as f64,
+        cfg.grid_height_m / (nz - 1) as f64,
+    );
+    // The same expressions as the lag closure of `Setup::circulant`, so the bits agree.
+    let iec_distance = (cfg.coherence == CoherenceModel::Iec).then(|| {
+        embeddings_of
+            .iter()
+            .map(|e| {
+                let (hy, hz) = (e.my / 2 + 1, e.mz / 2 + 1);
+                (0..hy * hz)
+                    .map(|i| (((i / hz) as f64) * dy).hypot(((i % hz) as f64) * dz))
+                    .collect()
+            })
+            .collect()
+    });
     Setup {
         spectra: Spectra::new(cfg),
         coherence: Coherence::new(cfg.coherence, cfg.mean_speed_m_s, cfg.hub_height_m),
         ny,
         nz,
-        dy: cfg.grid_width_m / (ny - 1) as f64,
-        dz: cfg.grid_height_m / (nz - 1) as f64,
+        dy,
+        dz,
         z: grid.z_m.clone(),
         y: grid.y_m.clone(),
         df: 1.0 / (nt as f64 * cfg.dt_s),
         floor: cfg.coherence_floor,
         seed: cfg.seed,
         path,
-        embeddings: if path == SynthesisPath::Circulant {
-            embeddings(ny, nz)
-        } else {
-            Vec::new()
-        },
+        embeddings: embeddings_of,
+        iec_distance,
         extra: cfg.extra_points_m(),
     }
 }
@@ -616,39 +674,56 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
     report.spectral_s = t0.elapsed().as_secs_f64();
 
     let t1 = Instant::now();
-    let mut data = try_filled(3 * nt * n, 0.0_f32, est, limit)?;
+    let mut data = try_zeroed::<f32>(3 * nt * n, est, limit)?;
     let ifft = RealFftPlanner::<f64>::new().plan_fft_inverse(nt);
-    let mut series = try_filled(na * nt, 0.0_f32, est, limit)?;
-    let mut extra_data = try_filled(3 * nt * nx, 0.0_f32, est, limit)?;
+    let mut series = try_zeroed::<f32>(na * nt, est, limit)?;
+    let mut extra_data = try_zeroed::<f32>(3 * nt * nx, est, limit)?;
     for c in 0..3 {
         progress.check()?;
-        series.par_chunks_mut(nt).enumerate().try_for_each(
-            |(p, out)| -> Result<(), WindError> {
-                // One point's series per check (one FFT of nt samples).
+        // Points in blocks of POINT_BLOCK: one cache line of `spec` holds the coefficient of
+        // consecutive points, so a block reads each line once instead of once per point.
+        series
+            .par_chunks_mut(nt * POINT_BLOCK)
+            .enumerate()
+            .try_for_each(|(b, out)| -> Result<(), WindError> {
+                // One block of points' series per check (POINT_BLOCK FFTs of nt samples).
                 progress.check()?;
-                let mut input = ifft.make_input_vec();
+                let p0 = b * POINT_BLOCK;
+                let np = out.len() / nt;
+                let mut inputs: Vec<Vec<Complex64>> =
+                    (0..np).map(|_| ifft.make_input_vec()).collect();
                 for k in 1..=kmax {
-                    let v = spec[(k - 1) * 3 * na + c * na + p];
-                    input[k] = Complex64::new(v.re as f64, v.im as f64);
+                    let at = (k - 1) * 3 * na + c * na + p0;
+                    for (input, v) in inputs.iter_mut().zip(&spec[at..at + np]) {
+                        input[k] = Complex64::new(v.re as f64, v.im as f64);
+                    }
                 }
                 let mut x = ifft.make_output_vec();
-                ifft.process(&mut input, &mut x)
-                    .map_err(|e| WindError::Numerical(format!("inverse FFT: {e}")))?;
-                for (o, v) in out.iter_mut().zip(&x) {
-                    *o = *v as f32;
+                for (input, out) in inputs.iter_mut().zip(out.chunks_exact_mut(nt)) {
+                    ifft.process(input, &mut x)
+                        .map_err(|e| WindError::Numerical(format!("inverse FFT: {e}")))?;
+                    for (o, v) in out.iter_mut().zip(&x) {
+                        *o = *v as f32;
+                    }
                 }
                 Ok(())
-            },
-        )?;
+            })?;
+        // Transpose (point, t) -> (t, point) in tiles of TIME_TILE steps: each point's tile is
+        // one cache line of `series`, written into TIME_TILE rows of `data`.
         data[c * nt * n..(c + 1) * nt * n]
-            .par_chunks_mut(n)
+            .par_chunks_mut(n * TIME_TILE)
             .enumerate()
-            .try_for_each(|(t, row)| -> Result<(), WindError> {
-                if t % 256 == 0 {
+            .try_for_each(|(tb, rows)| -> Result<(), WindError> {
+                if (tb * TIME_TILE).is_multiple_of(256) {
                     progress.check()?;
                 }
-                for (p, o) in row.iter_mut().enumerate() {
-                    *o = series[p * nt + t];
+                let t0 = tb * TIME_TILE;
+                let nrows = rows.len() / n;
+                for p in 0..n {
+                    let src = &series[p * nt + t0..p * nt + t0 + nrows];
+                    for (dt, v) in src.iter().enumerate() {
+                        rows[dt * n + p] = *v;
+                    }
                 }
                 Ok(())
             })?;
