@@ -59,10 +59,6 @@ fn readonly_view<'py>(
     Ok(arr)
 }
 
-/// Formats `WindField.write` knows, by extension (no extension: a HAWC2 folder).
-const WRITE_FORMATS: &str = "`.bts` (TurbSim), `.npz` (numpy), `.nc` (netCDF, needs xarray), or \
-                             a name without extension (a HAWC2 folder of u.bin, v.bin, w.bin)";
-
 #[pymethods]
 impl PyWindField {
     /// The configuration the field was generated from.
@@ -213,51 +209,43 @@ impl PyWindField {
 
     /// Write the field in the format the path's extension names: `.bts` (TurbSim, periodic),
     /// `.npz` (numpy), `.nc` (netCDF with CF names and units, through xarray), or a name without
-    /// extension (a HAWC2 folder of u.bin, v.bin, w.bin). Any other extension is a ValueError.
+    /// extension or ending in `/` (a HAWC2 folder of u.bin, v.bin, w.bin), by the wind crate's
+    /// format table (`windtrain_wind::FileFormat`, the CLI's too). Any other extension is a
+    /// ValueError naming the known ones.
     /// Returns the format's name (`"bts"`, `"npz"`, `"netcdf"`, `"hawc2"`). The HAWC2 folder
     /// records a `wind` result of the field's configuration (a folder holding another kind of
     /// result or another field's is refused unless `overwrite`); a single file that a recorded
     /// result in its folder lists is replaced only with `overwrite=True`.
     #[pyo3(signature = (path, *, overwrite = false))]
     fn write(slf: &Bound<'_, Self>, path: std::path::PathBuf, overwrite: bool) -> PyResult<String> {
+        use windtrain::wind::FileFormat;
         let py = slf.py();
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
+        // The wind crate's one table (the CLI's too): unknown extensions are a ValueError there.
+        let format = FileFormat::from_path(&path).py_err()?;
         let f = &slf.get().inner;
-        if ext.is_none() {
+        if format == FileFormat::Hawc2 {
             let dir = crate::outdir::open(&path, "wind", f.config(), overwrite)?;
             py.detach(|| windtrain::wind::write_hawc2(f, &path))
                 .py_err()?;
             crate::outdir::finish(dir, &["u.bin", "v.bin", "w.bin", "windtrain.hawc"])?;
-            return Ok("hawc2".into());
+            return Ok(format.name().into());
         }
-        if matches!(ext.as_deref(), Some("bts" | "npz" | "nc")) {
-            crate::outdir::check_file(&path, "wind field", overwrite)?;
-        }
-        match ext.as_deref() {
-            Some("bts") => py
+        crate::outdir::check_file(&path, "wind field", overwrite)?;
+        match format {
+            FileFormat::Bts => py
                 .detach(|| windtrain::wind::write_bts(f, &path, true))
                 .py_err()?,
-            Some("npz") => py
+            FileFormat::Npz => py
                 .detach(|| windtrain::wind::write_npz(f, &path))
                 .py_err()?,
-            Some("nc") => {
+            FileFormat::NetCdf => {
                 py.import("windtrain._xarray")?
                     .call_method1("write_netcdf", (slf, path))?;
-                return Ok("netcdf".into());
             }
-            Some(other) => {
-                return Err(config_error(
-                    Some("path"),
-                    format!("path: unknown extension `.{other}`; write knows {WRITE_FORMATS}"),
-                ));
-            }
-            // Handled above (a HAWC2 folder).
-            None => {}
+            // Written above.
+            FileFormat::Hawc2 => {}
         }
-        Ok(ext.unwrap_or_else(|| "hawc2".into()))
+        Ok(format.name().into())
     }
 
     fn __repr__(&self) -> String {

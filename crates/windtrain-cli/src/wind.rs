@@ -1,9 +1,10 @@
 //! `windtrain wind`: turbulent wind field generation.
 //!
 //! Loads the `wind` section (`--config`, `--set wind.field=value`), applies the command-line
-//! options on top, generates the field and writes it in the format the extension of `--out` names:
-//! `.bts` (TurbSim, periodic ID 8 unless `--non-periodic`), `.npz` (numpy), anything else a HAWC2
-//! folder (u.bin, v.bin, w.bin). `--format json` prints the factorisation path, the time per stage,
+//! options on top, generates the field and writes it in the format `--out` names by the wind
+//! crate's table (`FileFormat::writable_from_path`): `.bts` (TurbSim, periodic ID 8 unless
+//! `--non-periodic`), `.npz` (numpy), a name without extension or ending in `/` a HAWC2 folder
+//! (u.bin, v.bin, w.bin); `.nc` (written by the Python module) and other extensions are refused. `--format json` prints the factorisation path, the time per stage,
 //! the memory estimate and the achieved hub statistics.
 
 use std::path::PathBuf;
@@ -35,7 +36,8 @@ impl Validate for WindCliConfig {
 /// Generate a turbulent wind field.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Output: `.bts` (TurbSim), `.npz` (numpy), or a folder for a HAWC2 box (u.bin, v.bin, w.bin).
+    /// Output: `.bts` (TurbSim), `.npz` (numpy), or a name without extension (or ending in `/`)
+    /// for a HAWC2 folder (u.bin, v.bin, w.bin); other extensions, `.nc` included, are refused.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
     /// Grid points laterally x vertically, e.g. `32x32` (default 32x32).
@@ -208,14 +210,24 @@ pub fn run(a: Args) -> CliResult {
     a.apply(&mut cfg)?;
     cfg.validate()
         .map_err(|e| CliError::input(e.prefixed("wind")))?;
+    // The wind crate's one format table, asked before the field is generated: `.nc` and unknown
+    // extensions are refused (naming `--out`), never turned into a HAWC2 folder.
+    let format = FileFormat::writable_from_path(&a.out)
+        .map_err(|e| CliError::input(format!("--out: {e}")))?;
     let field = a.common.run_with_progress("wind", |p| generate(&cfg, p))?;
     let t_gen = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let format = FileFormat::from_path(&a.out);
     match format {
         FileFormat::Bts => write_bts(&field, &a.out, !a.non_periodic),
         FileFormat::Npz => write_npz(&field, &a.out),
         FileFormat::Hawc2 => write_hawc2(&field, &a.out),
+        // Refused by writable_from_path above.
+        FileFormat::NetCdf => {
+            return Err(CliError::input(format!(
+                "--out: {}: netCDF is written by the Python module",
+                a.out.display()
+            )));
+        }
     }?;
     let t_write = t1.elapsed().as_secs_f64();
     let r = field.report().clone();
@@ -223,7 +235,7 @@ pub fn run(a: Args) -> CliResult {
     let hub = field.hub_statistics();
     let summary = Summary {
         out: a.out.display().to_string(),
-        format: format!("{format:?}").to_ascii_lowercase(),
+        format: format.name().to_string(),
         grid: [cfg.grid_ny, cfg.grid_nz],
         n_steps: field.shape()[1],
         dt_s: cfg.dt_s,

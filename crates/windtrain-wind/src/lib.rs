@@ -25,7 +25,10 @@ pub use config::{
 };
 pub use error::WindError;
 pub use field::{Grid, HubStatistics, SynthesisPath, SynthesisReport, WindField};
-pub use io::{BtsField, FileFormat, read_bts, write_any, write_bts, write_hawc2, write_npz};
+pub use io::{
+    BtsField, FileFormat, KNOWN_FORMATS, hawc2_complete_seed, read_bts, write_any, write_bts,
+    write_hawc2, write_npz,
+};
 pub use mean_flow::MeanFlow;
 pub use scaling::{ScaleIec, ScalingReport};
 pub use spectrum::Spectra;

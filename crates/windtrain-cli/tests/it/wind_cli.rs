@@ -73,3 +73,56 @@ fn wind_bad_input_is_one_line_naming_the_field() {
         assert!(err.contains(field), "{args:?}: {err}");
     }
 }
+
+/// The wind crate's one format table decides `--out`: `.nc` is refused naming the Python writer
+/// (it once became a HAWC2 folder named `field.nc`), an unknown extension is refused naming the
+/// known ones, both before any field is generated and without creating anything; a name without
+/// extension is a HAWC2 folder.
+#[test]
+fn wind_out_format_follows_the_one_table() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, needle) in [("field.nc", "WindField.write"), ("field.xyz", ".bts")] {
+        let p = dir.path().join(name);
+        let out = windtrain()
+            .args(["wind", "--out"])
+            .arg(&p)
+            .args(["--grid", "4x3", "--duration-s", "2"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(
+            err.contains("--out") && err.contains(needle),
+            "{name}: {err}"
+        );
+        assert!(!p.exists(), "{name} was created");
+    }
+    let p = dir.path().join("folder");
+    let out = windtrain()
+        .args(["wind", "--out"])
+        .arg(&p)
+        .args([
+            "--grid",
+            "4x3",
+            "--duration-s",
+            "2",
+            "--seed",
+            "5",
+            "--format",
+            "json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["format"], "hawc2");
+    for f in ["u.bin", "v.bin", "w.bin", "windtrain.hawc"] {
+        assert!(p.join(f).is_file(), "{f}");
+    }
+    assert_eq!(windtrain_wind::hawc2_complete_seed(&p).unwrap(), Some(5));
+}

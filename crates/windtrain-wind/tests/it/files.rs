@@ -164,3 +164,46 @@ fn bts_tower_points_of_a_generated_field_round_trip() {
     std::fs::write(&p, &bytes[..bytes.len() - 2]).unwrap();
     assert!(matches!(read_bts(&p), Err(WindError::Format { .. })));
 }
+
+/// The one format table of both front ends: `.bts`, `.npz`, `.nc` by extension (any case), a
+/// name without extension or ending in `/` a HAWC2 folder (even `field.nc/`), anything else
+/// refused naming the path and the known forms; the Rust writers refuse `.nc` naming the Python
+/// writer and create nothing.
+#[test]
+fn one_format_table_for_every_front_end() {
+    use std::path::Path;
+    for (p, want) in [
+        ("a/f.bts", FileFormat::Bts),
+        ("F.BTS", FileFormat::Bts),
+        ("f.npz", FileFormat::Npz),
+        ("f.nc", FileFormat::NetCdf),
+        ("box", FileFormat::Hawc2),
+        ("runs/box", FileFormat::Hawc2),
+        ("field.nc/", FileFormat::Hawc2),
+        ("run.2024/", FileFormat::Hawc2),
+    ] {
+        assert_eq!(FileFormat::from_path(Path::new(p)).unwrap(), want, "{p}");
+    }
+    for p in ["f.xyz", "f.bin", "run.2024"] {
+        let e = FileFormat::from_path(Path::new(p)).unwrap_err().to_string();
+        assert!(
+            e.contains(p) && e.contains(".bts") && e.contains(".nc"),
+            "{e}"
+        );
+    }
+    let f = field();
+    for (name, needle) in [("f.nc", "WindField.write"), ("f.xyz", "unknown extension")] {
+        let p = tmp(name);
+        let _ = std::fs::remove_dir_all(&p);
+        let e = write_any(&f, &p).unwrap_err();
+        assert!(matches!(e, WindError::InvalidArgument { .. }), "{e:?}");
+        assert!(e.to_string().contains(needle), "{e}");
+        assert!(!p.exists(), "{name} was created");
+    }
+    let p = tmp("slash-box");
+    let _ = std::fs::remove_dir_all(&p);
+    let with_slash = std::path::PathBuf::from(format!("{}/", p.display()));
+    assert_eq!(write_any(&f, &with_slash).unwrap(), FileFormat::Hawc2);
+    assert!(p.join("u.bin").is_file());
+    assert_eq!(hawc2_complete_seed(&p).unwrap(), Some(f.config().seed));
+}
