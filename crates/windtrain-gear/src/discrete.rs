@@ -29,8 +29,11 @@
 //! - The step is not limited by stability: it is the output interval, refined so that the
 //!   load-sharing maximum (eq. 40, taken at every step) is not under-sampled: at most
 //!   1 / ([`SL_POINTS_PER_PERIOD`] f_max) for the fastest sinusoid (the highest transmission-error
-//!   harmonic L f_mesh), at
-//!   most the torque series' smallest sample interval, and at most a user `step_s`.
+//!   harmonic L f_mesh), at most the torque series' typical (median) sample interval, and at
+//!   most a user `step_s`; between the steps the maximum is refined by a parabola through the
+//!   three steps around it (`crate::loadsharing`). Samples closer than the typical interval are
+//!   not resolved one by one (the hold is then linear between the step ends, as RK4 samples the
+//!   torque only at its stages). At most [`MAX_RK4_STEPS`] steps, as RK4.
 //!
 //! Options that make the matrices time-varying or the model nonlinear (a stiffness wave, contact
 //! loss) are refused with a configuration error naming the option: the single predicate
@@ -46,7 +49,7 @@ use crate::config::{GearSimConfig, MeshStiffnessVariation};
 use crate::loadsharing::{LoadSharingAccumulator, sl_sample};
 use crate::model::{GearModel, harmonic_table};
 use crate::simulate::{
-    Integration, MAX_OUTPUT_SAMPLES, Recorder, Sample, TorqueCursor, TorqueSeries, close_window,
+    Integration, MAX_OUTPUT_SAMPLES, MAX_RK4_STEPS, Recorder, Sample, TorqueCursor, TorqueSeries, close_window,
     initial_state, remove_rigid, series_mean,
 };
 
@@ -315,9 +318,42 @@ fn sinusoids(model: &GearModel) -> Vec<(f64, Vec<(f64, f64)>)> {
     out
 }
 
+/// The typical interval of a torque series in s: the median of its sample intervals (infinite
+/// for a single sample). One very short interval (a near-duplicate time) does not set it.
+pub fn typical_interval_s(torque: &TorqueSeries) -> f64 {
+    let mut d: Vec<f64> = torque.time_s.windows(2).map(|w| w[1] - w[0]).collect();
+    if d.is_empty() {
+        return f64::INFINITY;
+    }
+    let mid = d.len() / 2;
+    let (_, m, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    *m
+}
+
+/// What sets the exact step (the smallest of the module's limits), for messages.
+fn step_cause(dt_out: f64, user: Option<f64>, harmonic: f64, dt_tq: f64) -> String {
+    let target = dt_out.min(user.unwrap_or(f64::INFINITY)).min(harmonic).min(dt_tq);
+    if Some(target) == user {
+        format!("the given step_s = {target:.3e} s")
+    } else if target == dt_tq {
+        format!("the torque series' typical sample interval {target:.3e} s")
+    } else if target == harmonic {
+        format!(
+            "1 / ({SL_POINTS_PER_PERIOD} x the highest excitation frequency) = {target:.3e} s"
+        )
+    } else {
+        format!("the output interval 1 / output_rate_hz = {target:.3e} s")
+    }
+}
+
 /// The step of the exact integrator and the steps per output interval (module docs: output
-/// interval, mesh harmonics, torque sampling, user step).
-pub fn exact_step(model: &GearModel, torque: &TorqueSeries, sim: &GearSimConfig) -> (f64, u64) {
+/// interval, mesh harmonics, the torque's typical sample interval, user step). A run of more
+/// than [`MAX_RK4_STEPS`] steps (the bound RK4 has) is refused naming what set the step.
+pub fn exact_step(
+    model: &GearModel,
+    torque: &TorqueSeries,
+    sim: &GearSimConfig,
+) -> Result<(f64, u64), GearError> {
     let dt_out = 1.0 / sim.output_rate_hz;
     let mut target = dt_out;
     if let Some(h) = sim.step_s {
@@ -328,18 +364,32 @@ pub fn exact_step(model: &GearModel, torque: &TorqueSeries, sim: &GearSimConfig)
         .iter()
         .map(|(w, _)| w.abs())
         .fold(0.0, f64::max);
-    if w_max > 0.0 {
-        let period = 2.0 * std::f64::consts::PI / w_max;
-        target = target.min(period / SL_POINTS_PER_PERIOD);
-    }
-    let dt_tq = torque
-        .time_s
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .fold(f64::INFINITY, f64::min);
+    let harmonic = if w_max > 0.0 {
+        2.0 * std::f64::consts::PI / w_max / SL_POINTS_PER_PERIOD
+    } else {
+        f64::INFINITY
+    };
+    target = target.min(harmonic);
+    // The typical (median) interval, not the smallest: with uniform samples they are equal (the
+    // torque samples then fall on the steps and the first-order hold is exact); one
+    // near-duplicate time must not shrink the step to nothing.
+    let dt_tq = typical_interval_s(torque);
     target = target.min(dt_tq);
-    let per_out = ((dt_out / target) * (1.0 - 1e-12)).ceil().max(1.0) as u64;
-    (dt_out / per_out as f64, per_out)
+    let per_out = ((dt_out / target) * (1.0 - 1e-12)).ceil().max(1.0);
+    let n_out = (sim.duration_s * sim.output_rate_hz).round().max(1.0);
+    let steps = per_out * n_out;
+    if !(steps <= MAX_RK4_STEPS as f64) {
+        return Err(GearError::Config(ConfigError::inconsistent(
+            &["gear_solver.duration_s", "gear_solver.output_rate_hz", "gear_solver.step_s"],
+            format!(
+                "the exact integrator would take {steps:.3e} steps over {} s, above the limit of {MAX_RK4_STEPS} (the RK4 bound); the step is set by {}; shorten duration_s, lower output_rate_hz or give a larger step",
+                sim.duration_s,
+                step_cause(dt_out, sim.step_s, harmonic, dt_tq)
+            ),
+        )));
+    }
+    let per_out = per_out as u64;
+    Ok((dt_out / per_out as f64, per_out))
 }
 
 /// The exact-discretisation driver, with the contract of [`crate::integrate`] (the dispatch from
@@ -369,7 +419,7 @@ pub(crate) fn integrate_exact<R: Recorder>(
             ),
         )));
     }
-    let (h, per_out) = exact_step(model, torque, sim);
+    let (h, per_out) = exact_step(model, torque, sim)?;
     let t_gen = model
         .config
         .generator_torque_n_m
@@ -433,7 +483,8 @@ pub(crate) fn integrate_exact<R: Recorder>(
     );
 
     let t_window = sim.transient_s - 1e-12 * dt_out;
-    let mut ls = LoadSharingAccumulator::new(&model.layout);
+    // The steps are coarse (module docs): the maximum of eq. 40 is refined between them.
+    let mut ls = LoadSharingAccumulator::with_options(&model.layout, true, true);
     let (mut torque_sum, mut torque_n) = (0.0, 0usize);
     let mut step: u64 = 0;
     let mut t_prev = cursor.at(0.0);
@@ -496,9 +547,11 @@ pub(crate) fn integrate_exact<R: Recorder>(
         load_sharing,
         window_mean_torque_n_m: mean_torque,
         window_samples: ls.samples(),
+        tensile_samples: ls.tensile_samples(),
         step_s: h,
         step_limit_s: None,
         step_count: step,
+        integrator: crate::GearIntegrator::Exact,
         final_displacement: x[..n].to_vec(),
         final_velocity: x[n..].to_vec(),
     })

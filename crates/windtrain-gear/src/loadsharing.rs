@@ -14,6 +14,19 @@
 //!   of each planet (0.5 = even); and K_gamma (IEC 61400-4 / ISO 6336-1: peak planet load over mean
 //!   planet load, whole planet), the larger of the two whole-planet SL.
 //!
+//! - **Tensile rule**: without `contact_loss` the linear mesh law lets a tooth pair pull
+//!   (F_j < 0), which real teeth cannot. Every sample of the window in which a mesh force of a set
+//!   is negative is counted (`tensile_samples`, per set; for a whole-planet set, either helix of
+//!   that mesh type). A window in which any mesh of the gearbox pulled is **invalid**: every
+//!   [`WindowStats`] of it has `valid = false`, its `global_sl`, `amplitude` and `peak_to_peak`
+//!   are NaN (null in JSON) and the maximum as computed stays in `computed_sl`; K_gamma is NaN.
+//!   With `contact_loss` a negative force is a back-flank contact, which is physical: no check.
+//! - **Refined maximum** (the exact integrator, whose steps are coarse): at every local maximum in
+//!   time of a planet's sl_i, a parabola through the three samples around it gives the maximum
+//!   between the samples (the sampled maximum of a sinusoid at 40 points per period misses up to
+//!   1 - cos(pi / 40) = 0.3 % of its amplitude; the parabola's vertex about (pi / 20)^4 / 48 =
+//!   1.3e-5 of it). Off for RK4, whose steps are fine and whose results stay bit-identical.
+//!
 //! [`PerMeshSide`] is the one typed "per mesh type and side" value; [`GlobalLoadSharing`] the one
 //! public type of eq. 40.
 
@@ -171,6 +184,36 @@ pub struct WindowStats {
     pub samples: usize,
     /// Samples of the window whose set was unloaded (sl undefined, left out).
     pub unloaded_samples: usize,
+    /// Samples of the window in which a mesh force of this set was negative (a pulling tooth
+    /// contact without `contact_loss`; module docs).
+    #[serde(default)]
+    pub tensile_samples: usize,
+    /// False when a mesh of the gearbox pulled in the window: `global_sl`, `amplitude` and
+    /// `peak_to_peak` are then NaN and `computed_sl` holds the maximum as computed.
+    #[serde(default = "valid_default")]
+    pub valid: bool,
+    /// Eq. 40 as computed (equal to `global_sl` when valid; kept when not), dimensionless.
+    #[serde(default = "nan_default")]
+    pub computed_sl: f64,
+}
+
+fn valid_default() -> bool {
+    true
+}
+
+fn nan_default() -> f64 {
+    f64::NAN
+}
+
+impl WindowStats {
+    /// Mark the statistics invalid (a pulling contact in the window): the SL values become NaN,
+    /// the maximum as computed stays in `computed_sl`.
+    pub fn invalidate(&mut self) {
+        self.valid = false;
+        self.global_sl = f64::NAN;
+        self.amplitude = f64::NAN;
+        self.peak_to_peak = f64::NAN;
+    }
 }
 
 /// Running eq. 40 over the samples of one set: feed [`WindowAccumulator::add`] with one sample of
@@ -188,6 +231,7 @@ pub struct WindowAccumulator {
     end_s: f64,
     samples: usize,
     unloaded: usize,
+    tensile: usize,
 }
 
 impl Default for WindowAccumulator {
@@ -204,6 +248,7 @@ impl Default for WindowAccumulator {
             end_s: f64::NAN,
             samples: 0,
             unloaded: 0,
+            tensile: 0,
         }
     }
 }
@@ -213,6 +258,14 @@ impl WindowAccumulator {
     /// is an unloaded set (see the module's rule): counted, and left out of the statistics.
     #[inline]
     pub fn add(&mut self, time_s: f64, sl: &[f64]) {
+        self.add_checked(time_s, sl, false);
+    }
+
+    /// As [`WindowAccumulator::add`], with `tensile` true when a mesh force of the set was
+    /// negative in this sample (counted; the window's statistics are then invalid).
+    #[inline]
+    pub fn add_checked(&mut self, time_s: f64, sl: &[f64], tensile: bool) {
+        self.tensile += usize::from(tensile);
         if self.samples == 0 {
             self.start_s = time_s;
         }
@@ -240,6 +293,17 @@ impl WindowAccumulator {
         self.samples
     }
 
+    /// Offer a maximum refined between samples (module docs) of `planet` (0-based) at `time_s`:
+    /// it replaces the maximum if larger. Mean, min and std stay those of the samples.
+    #[inline]
+    pub fn offer_max(&mut self, time_s: f64, planet: usize, value: f64) {
+        if value > self.max {
+            self.max = value;
+            self.max_planet = planet + 1;
+            self.max_time_s = time_s;
+        }
+    }
+
     /// The statistics, or None if no loaded sample was added.
     pub fn finish(&self) -> Option<WindowStats> {
         if self.count == 0 {
@@ -247,7 +311,7 @@ impl WindowAccumulator {
         }
         let mean = self.sum / self.count as f64;
         let var = (self.sum2 / self.count as f64 - mean * mean).max(0.0);
-        Some(WindowStats {
+        let mut w = WindowStats {
             global_sl: self.max, // eq. 40
             amplitude: self.max - 1.0,
             peak_to_peak: self.max - self.min,
@@ -260,7 +324,14 @@ impl WindowAccumulator {
             window_end_s: self.end_s,
             samples: self.samples,
             unloaded_samples: self.unloaded,
-        })
+            tensile_samples: self.tensile,
+            valid: true,
+            computed_sl: self.max,
+        };
+        if self.tensile > 0 {
+            w.invalidate();
+        }
+        Some(w)
     }
 }
 
@@ -331,27 +402,76 @@ pub struct LoadSharingAccumulator {
     layout: Layout,
     sl: Vec<f64>,
     whole_f: Vec<f64>,
+    /// Whole-planet sl of the last sample, `[mesh type * N + planet]`.
     whole_sl: Vec<f64>,
     per: PerMeshSide<WindowAccumulator>,
     whole: PerMesh<WindowAccumulator>,
     split: PerMesh<Vec<RangeAcc>>,
+    check_tensile: bool,
+    /// Samples with a negative force in any mesh.
+    tensile_any: usize,
+    refine: Option<Refiner>,
+}
+
+/// The two samples before the current one (times, per-half and whole-planet sl), for the
+/// parabolic refinement of the maximum.
+#[derive(Debug, Clone)]
+struct Refiner {
+    t: [f64; 2],
+    sl: [Vec<f64>; 2],
+    whole: [Vec<f64>; 2],
+    held: usize,
+}
+
+/// The maximum of the parabola through (t0, a), (t1, b), (t2, c) when b is a local maximum
+/// (b >= a, b >= c, strictly concave), as (time, value); None otherwise.
+#[inline]
+fn parabola_max(t: [f64; 3], a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
+    if !(b >= a && b >= c && a.is_finite() && c.is_finite()) {
+        return None;
+    }
+    let (u, w) = (t[0] - t[1], t[2] - t[1]);
+    // p(x) = b + beta x + gamma x^2 through x = u (a), 0 (b), w (c).
+    let gamma = ((a - b) / u - (c - b) / w) / (u - w);
+    if gamma.is_nan() || gamma >= 0.0 {
+        return None;
+    }
+    let beta = (a - b) / u - gamma * u;
+    let x = (-beta / (2.0 * gamma)).clamp(u, w);
+    Some((t[1] + x, b + beta * x + gamma * x * x))
 }
 
 impl LoadSharingAccumulator {
-    /// An empty accumulator for `layout`.
+    /// An empty accumulator for `layout`: pulling contacts counted (module docs), the maximum at
+    /// the samples.
     pub fn new(layout: &Layout) -> Self {
+        Self::with_options(layout, true, false)
+    }
+
+    /// An empty accumulator: `check_tensile` counts pulling contacts and invalidates the window
+    /// (off with `contact_loss`, where a negative force is a back-flank contact); `refine` takes
+    /// the maximum between samples by a parabola (module docs).
+    pub fn with_options(layout: &Layout, check_tensile: bool, refine: bool) -> Self {
         let n = layout.planets;
         LoadSharingAccumulator {
             layout: *layout,
             sl: vec![0.0; layout.meshes()],
             whole_f: vec![0.0; n],
-            whole_sl: vec![0.0; n],
+            whole_sl: vec![0.0; 2 * n],
             per: PerMeshSide::default(),
             whole: PerMesh::default(),
             split: PerMesh {
                 sun_planet: vec![RangeAcc::new(); n],
                 ring_planet: vec![RangeAcc::new(); n],
             },
+            check_tensile,
+            tensile_any: 0,
+            refine: refine.then(|| Refiner {
+                t: [0.0; 2],
+                sl: [vec![0.0; layout.meshes()], vec![0.0; layout.meshes()]],
+                whole: [vec![0.0; 2 * n], vec![0.0; 2 * n]],
+                held: 0,
+            }),
         }
     }
 
@@ -361,13 +481,22 @@ impl LoadSharingAccumulator {
         let lay = self.layout;
         let n = lay.planets;
         sl_sample(&lay, force, &mut self.sl);
+        let check = self.check_tensile;
+        let pulls = |i0: usize| check && force[i0..i0 + n].iter().any(|&f| f < 0.0);
+        let mut any = false;
         for (m, s) in PerMeshSide::<()>::KEYS {
             let i0 = lay.mesh_index(m, s, 0);
-            self.per.get_mut(m, s).add(time_s, &self.sl[i0..i0 + n]);
+            let tensile = pulls(i0);
+            any |= tensile;
+            self.per
+                .get_mut(m, s)
+                .add_checked(time_s, &self.sl[i0..i0 + n], tensile);
         }
-        for m in MeshKind::BOTH {
+        self.tensile_any += usize::from(any);
+        for (km, m) in MeshKind::BOTH.into_iter().enumerate() {
             let il = lay.mesh_index(m, Side::Left, 0);
             let ir = lay.mesh_index(m, Side::Right, 0);
+            let tensile = pulls(il) || pulls(ir);
             let split = self.split.get_mut(m);
             for p in 0..n {
                 let (fl, fr) = (force[il + p], force[ir + p]);
@@ -382,9 +511,51 @@ impl LoadSharingAccumulator {
                     a.n += 1;
                 }
             }
-            sl_set(&self.whole_f, &mut self.whole_sl);
-            self.whole.get_mut(m).add(time_s, &self.whole_sl);
+            let out = &mut self.whole_sl[km * n..(km + 1) * n];
+            sl_set(&self.whole_f, out);
+            self.whole.get_mut(m).add_checked(time_s, out, tensile);
         }
+        if self.refine.is_some() {
+            self.refine_max(time_s);
+        }
+    }
+
+    /// Offer the parabolic maximum around the previous sample of every planet and set, then
+    /// shift the history.
+    fn refine_max(&mut self, time_s: f64) {
+        let Some(r) = self.refine.as_mut() else {
+            return;
+        };
+        let n = self.layout.planets;
+        if r.held == 2 {
+            let t = [r.t[0], r.t[1], time_s];
+            for (m, s) in PerMeshSide::<()>::KEYS {
+                let i0 = self.layout.mesh_index(m, s, 0);
+                let acc = self.per.get_mut(m, s);
+                for p in 0..n {
+                    let i = i0 + p;
+                    if let Some((tm, v)) = parabola_max(t, r.sl[0][i], r.sl[1][i], self.sl[i]) {
+                        acc.offer_max(tm, p, v);
+                    }
+                }
+            }
+            for (km, m) in MeshKind::BOTH.into_iter().enumerate() {
+                let acc = self.whole.get_mut(m);
+                for p in 0..n {
+                    let i = km * n + p;
+                    let (a, b, c) = (r.whole[0][i], r.whole[1][i], self.whole_sl[i]);
+                    if let Some((tm, v)) = parabola_max(t, a, b, c) {
+                        acc.offer_max(tm, p, v);
+                    }
+                }
+            }
+        }
+        r.t = [r.t[1], time_s];
+        r.sl.swap(0, 1);
+        r.sl[1].copy_from_slice(&self.sl);
+        r.whole.swap(0, 1);
+        r.whole[1].copy_from_slice(&self.whole_sl);
+        r.held = (r.held + 1).min(2);
     }
 
     /// The sl_i of the last sample added (mesh-index order; NaN for unloaded sets).
@@ -397,19 +568,34 @@ impl LoadSharingAccumulator {
         self.per.sp_left.samples()
     }
 
-    /// The window's statistics; None if no sample of some set was loaded.
+    /// Samples added in which some mesh force was negative (0 when not checked).
+    pub fn tensile_samples(&self) -> usize {
+        self.tensile_any
+    }
+
+    /// The window's statistics; None if no sample of some set was loaded. A pulling contact
+    /// anywhere invalidates every set's statistics and K_gamma (module docs).
     pub fn finish(&self) -> Option<(GlobalLoadSharing, PlanetSharing)> {
-        let per = PerMeshSide {
+        let mut per = PerMeshSide {
             sp_left: self.per.sp_left.finish()?,
             sp_right: self.per.sp_right.finish()?,
             rp_left: self.per.rp_left.finish()?,
             rp_right: self.per.rp_right.finish()?,
         };
-        let whole = PerMesh {
+        let mut whole = PerMesh {
             sun_planet: self.whole.sun_planet.finish()?,
             ring_planet: self.whole.ring_planet.finish()?,
         };
-        let k_gamma = whole.sun_planet.global_sl.max(whole.ring_planet.global_sl);
+        let mut k_gamma = whole.sun_planet.global_sl.max(whole.ring_planet.global_sl);
+        if self.tensile_any > 0 {
+            for (m, s) in PerMeshSide::<()>::KEYS {
+                per.get_mut(m, s).invalidate();
+            }
+            for m in MeshKind::BOTH {
+                whole.get_mut(m).invalidate();
+            }
+            k_gamma = f64::NAN;
+        }
         Some((
             per,
             PlanetSharing {

@@ -385,12 +385,18 @@ pub struct Integration {
     pub window_mean_torque_n_m: f64,
     /// Integration steps (states) in the load-sharing window.
     pub window_samples: usize,
-    /// RK4 step used in s.
+    /// Steps of the window in which some mesh force was negative without `contact_loss` (a
+    /// pulling contact: the load sharing is then invalid, see [`crate::loadsharing`]).
+    pub tensile_samples: usize,
+    /// Step used in s (RK4 or exact, see `integrator`).
     pub step_s: f64,
-    /// RK4 stability limit in s (None when the user gave the step: then it is not computed).
+    /// RK4 stability limit in s (None when the user gave the step, or with the exact
+    /// integrator, which has none).
     pub step_limit_s: Option<f64>,
-    /// Number of RK4 steps taken.
+    /// Number of steps taken.
     pub step_count: u64,
+    /// The integrator that ran.
+    pub integrator: crate::GearIntegrator,
     /// State q at the end (m, rad), to continue a run.
     pub final_displacement: Vec<f64>,
     /// State q' at the end (m/s, rad/s).
@@ -431,12 +437,20 @@ pub struct GearRun {
     pub window_samples: usize,
     /// Steps of the window with an unloaded mesh set (sl undefined, excluded), over all sets.
     pub unloaded_samples: usize,
-    /// RK4 step used in s.
+    /// Steps of the window in which some mesh force was negative without `contact_loss`.
+    pub tensile_samples: usize,
+    /// False when `tensile_samples > 0`: the SL values of `global`, `load_sharing` and
+    /// `planet_sharing` are then NaN (the maxima as computed are in `computed_sl`).
+    pub valid: bool,
+    /// Step used in s (RK4 or exact, see `integrator`).
     pub step_s: f64,
-    /// RK4 stability limit in s (None when the user gave the step).
+    /// RK4 stability limit in s (None when the user gave the step, or with the exact
+    /// integrator).
     pub step_limit_s: Option<f64>,
-    /// Number of RK4 steps taken.
+    /// Number of steps taken.
     pub step_count: u64,
+    /// The integrator that ran.
+    pub integrator: crate::GearIntegrator,
     /// State q at the end (m, rad), to continue a run.
     pub final_displacement: Vec<f64>,
     /// State q' at the end (m/s, rad/s).
@@ -817,9 +831,12 @@ pub fn simulate_from(
         load_sharing,
         planet_sharing,
         window_samples: it.window_samples,
+        tensile_samples: it.tensile_samples,
+        valid: it.tensile_samples == 0,
         step_s: it.step_s,
         step_limit_s: it.step_limit_s,
         step_count: it.step_count,
+        integrator: it.integrator,
         final_displacement: it.final_displacement,
         final_velocity: it.final_velocity,
     })
@@ -1000,7 +1017,7 @@ pub fn integrate<R: Recorder>(
     record(0.0, &q, &v, &mut rhs, recorder);
 
     let t_window = sim.transient_s - 1e-12 * dt_out;
-    let mut ls = LoadSharingAccumulator::new(&model.layout);
+    let mut ls = LoadSharingAccumulator::with_options(&model.layout, !model.config.contact_loss, false);
     let (mut torque_sum, mut torque_n) = (0.0, 0usize);
     let mut rk = Rk4::new(n, nm);
     let mut step: u64 = 0;
@@ -1062,9 +1079,11 @@ pub fn integrate<R: Recorder>(
         load_sharing,
         window_mean_torque_n_m: mean_torque,
         window_samples: ls.samples(),
+        tensile_samples: ls.tensile_samples(),
         step_s: h,
         step_limit_s: limit.map(|l| l.limit_s),
         step_count: step,
+        integrator: crate::GearIntegrator::Rk4,
         final_displacement: q,
         final_velocity: v,
     })

@@ -339,7 +339,7 @@ fn the_step_resolves_the_mesh_harmonics_and_divides_the_output_interval() {
         integrator: GearIntegrator::Exact,
         ..Default::default()
     };
-    let (h, per) = exact_step(&m, &torque, &sim);
+    let (h, per) = exact_step(&m, &torque, &sim).unwrap();
     let period = 1.0 / cfg.mesh_frequency_hz();
     // Highest non-zero harmonic: 3.
     assert!(h <= period / (3.0 * SL_POINTS_PER_PERIOD), "{h}");
@@ -351,7 +351,7 @@ fn the_step_resolves_the_mesh_harmonics_and_divides_the_output_interval() {
         ..Default::default()
     })
     .unwrap();
-    assert_eq!(exact_step(&m0, &torque, &sim), (0.005, 1));
+    assert_eq!(exact_step(&m0, &torque, &sim).unwrap(), (0.005, 1));
     assert_eq!(
         exact_step(
             &m0,
@@ -360,7 +360,8 @@ fn the_step_resolves_the_mesh_harmonics_and_divides_the_output_interval() {
                 output_rate_hz: 50.0,
                 ..sim.clone()
             }
-        ),
+        )
+        .unwrap(),
         (0.01, 2)
     );
     // A user step is an upper bound (no stability limit applies).
@@ -368,7 +369,7 @@ fn the_step_resolves_the_mesh_harmonics_and_divides_the_output_interval() {
         step_s: Some(1e-3),
         ..sim
     };
-    assert_eq!(exact_step(&m0, &torque, &s), (1e-3, 5));
+    assert_eq!(exact_step(&m0, &torque, &s).unwrap(), (1e-3, 5));
 }
 
 #[test]
@@ -424,4 +425,109 @@ fn integrator_is_a_named_config_field() {
     assert_eq!(GearSimConfig::default().integrator, GearIntegrator::Rk4);
     let e = serde_json::from_str::<GearSimConfig>(r#"{"integrator": "euler"}"#).unwrap_err();
     assert!(e.to_string().contains("euler"), "{e}");
+}
+
+#[test]
+fn one_near_duplicate_torque_time_does_not_set_the_step() {
+    // Review M4: a CSV with one 1e-10 s interval (0, 0.5, 0.5 + 1e-10, 2 s) used to cap the step
+    // at 1e-10 s (4e10 steps: hours). The typical (median) interval sets it now, and the
+    // result is that of RK4 on the same series: the torque rises linearly from 0.8 to 1.0 of
+    // nominal over 0.5 s and holds, which both methods sample at their own steps (RK4 at its
+    // stability step; the exact one with a linear hold between its steps, exact here since the
+    // series is linear between 0 and 0.5 s and constant after). Tolerance 1e-4 of SL: the
+    // methods' gap on such a case is the eq. 40 sampling (1e-5, see the refined-maximum test)
+    // and the 1e-10 s knee (a 1e-10 s change of slope, no visible force).
+    let cfg = GearboxConfig {
+        planet_position_error_m: vec![30e-6, 0.0, 0.0],
+        planet_support_n_per_m: 1e9,
+        ..Default::default()
+    };
+    let m = GearModel::new(&cfg).unwrap();
+    let t0 = cfg.nominal_carrier_torque_n_m();
+    let torque = TorqueSeries {
+        time_s: vec![0.0, 0.5, 0.5 + 1e-10, 2.0],
+        torque_n_m: vec![0.8 * t0, t0, t0, t0],
+    };
+    let (s_rk4, s_ex) = sims(0.8, 0.6, 200.0);
+    let (h, _) = exact_step(&m, &torque, &s_ex).unwrap();
+    assert!(h > 1e-4, "step {h}");
+    let clock = std::time::Instant::now();
+    let b = simulate(&m, &torque, &s_ex, &Progress::new()).unwrap();
+    let wall = clock.elapsed().as_secs_f64();
+    // 640 steps of 1.25 ms: milliseconds even in a debug build; 10 s is a hang detector.
+    assert!(wall < 10.0, "{wall} s");
+    let a = simulate(&m, &torque, &s_rk4, &Progress::new()).unwrap();
+    for ((k, s, x), (_, _, y)) in a.global.iter().zip(b.global.iter()) {
+        eprintln!("SL {k:?} {s:?}: rk4 {x:.8} exact {y:.8}");
+        assert!((y - x).abs() < 1e-4, "{k:?} {s:?}: {x} vs {y}");
+    }
+}
+
+#[test]
+fn the_exact_step_count_is_bounded_and_the_refusal_names_the_cause() {
+    // A 1e-9 s user step over 2 s is 2e9 steps, above the bound RK4 has (1e9): refused up front,
+    // naming the step as the cause, never a run of hours.
+    let m = GearModel::new(&GearboxConfig::default()).unwrap();
+    let (_, s_ex) = sims(2.0, 1.0, 200.0);
+    let s = GearSimConfig {
+        step_s: Some(1e-9),
+        ..s_ex.clone()
+    };
+    let torque = TorqueSeries::constant(1e6);
+    let e = simulate(&m, &torque, &s, &Progress::new()).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("step_s = 1.000e-9"), "{msg}");
+    assert!(msg.contains("1000000000"), "{msg}");
+    // A densely sampled torque series sets the step through its typical interval.
+    let time_s: Vec<f64> = (0..2001).map(|i| i as f64 * 1e-9).collect();
+    let torque = TorqueSeries {
+        torque_n_m: vec![1e6; time_s.len()],
+        time_s,
+    };
+    let e = exact_step(&m, &torque, &s_ex).unwrap_err().to_string();
+    assert!(e.contains("typical sample interval"), "{e}");
+}
+
+#[test]
+fn the_refined_maximum_agrees_with_a_fine_rk4_on_a_stiff_set() {
+    // Review L1 (set C3: stiff supports, 11.11 um ring TE, 15.73 um pin error, SL - 1 about 0.25)
+    // under the turbulent torque: the exact integrator's eq. 40 maximum, taken at its 1.25 ms
+    // steps only, missed the peaks between them by up to 1.7e-4 in SL. RK4 steps at 2.6e-6 s
+    // here, so its sampled maximum is within (w h)^2 / 2 = 2e-8 of the oscillation's peak and
+    // its forces agree with the exact ones to 1e-12 (review section 3): it is the reference.
+    // The parabola through the three steps around each maximum leaves (w h)^4 / 48 of the sl
+    // oscillation (w h = 2 pi / 42: 1e-5 relative, a few 1e-7 of SL here); 1e-5 of SL is the
+    // level the calibration tolerance (1e-4) needs, with margin.
+    let cfg = GearboxConfig {
+        planet_coupling_n_per_m: 1e10,
+        te_stagger_rad: std::f64::consts::PI,
+        sun_support_n_per_m: 1e9,
+        planet_support_n_per_m: 1e10,
+        ring_support_n_per_m: 1e10,
+        carrier_support_n_per_m: 1e10,
+        te_ring_planet_m: vec![11.11e-6],
+        te_sun_planet_m: vec![0.0],
+        planet_position_error_m: vec![15.73e-6, 0.0, 0.0],
+        ..Default::default()
+    };
+    let m = GearModel::new(&cfg).unwrap();
+    let torque = turbulent_torque(cfg.nominal_carrier_torque_n_m(), 1.2);
+    let (s_rk4, s_ex) = sims(1.2, 0.4, 200.0);
+    let a = simulate(&m, &torque, &s_rk4, &Progress::new()).unwrap();
+    let b = simulate(&m, &torque, &s_ex, &Progress::new()).unwrap();
+    let mut worst: f64 = 0.0;
+    for ((k, s, x), (_, _, y)) in a.global.iter().zip(b.global.iter()) {
+        eprintln!("SL {k:?} {s:?}: rk4 {x:.8} exact {y:.8}, diff {:.2e}", y - x);
+        worst = worst.max((y - x).abs());
+    }
+    for m_kind in [MeshKind::SunPlanet, MeshKind::RingPlanet] {
+        let (x, y) = (
+            a.planet_sharing.whole_planet.get(m_kind).global_sl,
+            b.planet_sharing.whole_planet.get(m_kind).global_sl,
+        );
+        eprintln!("whole {m_kind:?}: rk4 {x:.8} exact {y:.8}");
+        worst = worst.max((y - x).abs());
+    }
+    assert!(a.global.rp_left > 1.1, "the case must share unequally");
+    assert!(worst < 1e-5, "{worst}");
 }

@@ -288,3 +288,89 @@ fn tensile_static_mesh_force_is_contact_loss() {
     let ok = GearModel::new(&pin_case(3, 1e11, 1e10, 1e11, 50e-6)).unwrap();
     assert!(ok.static_solution(1.302e6).is_ok());
 }
+
+/// The review's stiff-support case (H1): 0.2 MN m, 40 um transmission errors on both meshes
+/// staggered by pi, every support and the planet coupling at 1e10 N/m.
+fn pulling_case() -> GearboxConfig {
+    GearboxConfig {
+        te_ring_planet_m: vec![40e-6],
+        te_sun_planet_m: vec![40e-6],
+        sun_support_n_per_m: 1e10,
+        planet_support_n_per_m: 1e10,
+        ring_support_n_per_m: 1e10,
+        carrier_support_n_per_m: 1e10,
+        planet_coupling_n_per_m: 1e10,
+        te_stagger_rad: 3.14159,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn pulling_contacts_invalidate_the_load_sharing() {
+    // H1: the static mean load of a mesh is about 0.2e6 / (3 r cos) ~ 2e4 N while 40 um of TE on
+    // a ~1e9 N/m mesh is +-4e4 N: the linear teeth pull (about -7e4 N in the review) and SL
+    // came out as 4.02 / 4.24 for 3 planets, above N, which no sharing can be. Both integrators
+    // must count the pulling steps and give NaN SL with the computed maximum kept.
+    let cfg = pulling_case();
+    let m = GearModel::new(&cfg).unwrap();
+    let torque = TorqueSeries::constant(2e5);
+    for integrator in [GearIntegrator::Rk4, GearIntegrator::Exact] {
+        let sim = GearSimConfig {
+            duration_s: 0.3,
+            transient_s: 0.1,
+            integrator,
+            ..Default::default()
+        };
+        let run = simulate(&m, &torque, &sim, &Progress::new()).unwrap();
+        let min_force = run
+            .mesh_force_n
+            .iter()
+            .flatten()
+            .fold(f64::INFINITY, |a, &b| a.min(b));
+        eprintln!(
+            "{integrator:?}: tensile {} of {} steps, min force {min_force:.3e} N",
+            run.tensile_samples, run.window_samples
+        );
+        assert!(min_force < 0.0);
+        assert!(!run.valid);
+        assert!(run.tensile_samples > 0 && run.tensile_samples <= run.window_samples);
+        for (_, _, w) in run.load_sharing.iter() {
+            assert!(!w.valid);
+            assert!(w.global_sl.is_nan() && w.amplitude.is_nan());
+            assert!(w.computed_sl.is_finite());
+        }
+        assert!(run.global.rp_left.is_nan() && run.planet_sharing.k_gamma.is_nan());
+        // The computed value is the impossible one the review saw (above N = 3).
+        assert!(run.load_sharing.rp_left.computed_sl > 3.0);
+    }
+    // With contact loss the teeth separate instead of pulling: nothing is flagged.
+    let cl = GearModel::new(&GearboxConfig {
+        contact_loss: true,
+        ..cfg
+    })
+    .unwrap();
+    let sim = GearSimConfig {
+        duration_s: 0.3,
+        transient_s: 0.1,
+        ..Default::default()
+    };
+    let run = simulate(&cl, &torque, &sim, &Progress::new()).unwrap();
+    assert!(run.valid && run.tensile_samples == 0);
+}
+
+#[test]
+fn the_default_case_has_no_pulling_contact() {
+    let m = GearModel::new(&GearboxConfig::default()).unwrap();
+    let sim = GearSimConfig {
+        duration_s: 0.3,
+        transient_s: 0.1,
+        ..Default::default()
+    };
+    let torque = TorqueSeries::constant(m.config.nominal_carrier_torque_n_m());
+    let run = simulate(&m, &torque, &sim, &Progress::new()).unwrap();
+    assert!(run.valid && run.tensile_samples == 0);
+    for (_, _, w) in run.load_sharing.iter() {
+        assert!(w.valid && w.tensile_samples == 0);
+        assert_eq!(w.global_sl.to_bits(), w.computed_sl.to_bits());
+    }
+}
