@@ -295,6 +295,28 @@ impl GearboxConfig {
         self.input_power_w / self.carrier_speed_rad_s()
     }
 
+    /// Largest carrier (or rotor) torque magnitude any entry point accepts, N m:
+    /// [`MAX_TORQUE_FACTOR`] times the nominal carrier torque.
+    pub fn torque_bound_n_m(&self) -> f64 {
+        MAX_TORQUE_FACTOR * self.nominal_carrier_torque_n_m()
+    }
+
+    /// Refuse a carrier torque (N m) that is not finite or above [`Self::torque_bound_n_m`] in
+    /// magnitude, naming `field` and the allowed range.
+    pub fn check_torque(&self, field: &str, torque_n_m: f64) -> Result<(), ConfigError> {
+        let b = self.torque_bound_n_m();
+        if torque_n_m.is_finite() && torque_n_m.abs() <= b {
+            return Ok(());
+        }
+        Err(ConfigError::out_of_range(
+            field,
+            torque_n_m,
+            &format!(
+                "finite N m of magnitude at most {b:.4e} ({MAX_TORQUE_FACTOR} x the nominal carrier torque input_power_w / carrier speed)"
+            ),
+        ))
+    }
+
     /// Carrier speed in rad/s.
     pub fn carrier_speed_rad_s(&self) -> f64 {
         self.carrier_speed_rpm * std::f64::consts::PI / 30.0
@@ -669,6 +691,20 @@ impl Validate for GearboxConfig {
         // load-sharing window's "net positive load" test fail after the run
         in_range("input_power_w", self.input_power_w, 1e-3, 1e9, "W")?;
         positive("carrier_speed_rpm", self.carrier_speed_rpm, "rpm")?;
+        if let Some(t) = self.generator_torque_n_m {
+            // At the sun shaft: the carrier bound over the stage ratio 1 + z_r / z_s.
+            let ratio = 1.0 + self.ring_teeth as f64 / self.sun_teeth.max(1) as f64;
+            let b = self.torque_bound_n_m() / ratio;
+            if t.abs() > b {
+                return Err(ConfigError::out_of_range(
+                    "generator_torque_n_m",
+                    t,
+                    &format!(
+                        "magnitude at most {b:.4e} N m ({MAX_TORQUE_FACTOR} x the nominal torque at the sun shaft)"
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 }
@@ -686,6 +722,12 @@ fn per_planet(name: &str, v: &[f64], planets: usize) -> Result<(), ConfigError> 
     }
     Ok(())
 }
+
+/// The torque bound in multiples of the nominal carrier torque (docs/model.md, "Input bounds"):
+/// rare extreme events (a generator short circuit, an emergency stop) reach 3-8 x rated and the
+/// "beyond the paper" bins 3.6 x; at 100 x a linear tooth model has long lost meaning, and
+/// 1e33 N m (mesh forces of 1e32 N) is refused instead of printed.
+pub const MAX_TORQUE_FACTOR: f64 = 100.0;
 
 /// Time integrator of the gear stage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]

@@ -665,4 +665,67 @@ mod tests {
         assert!((w.k_gamma - 1.0).abs() < 1e-15);
         assert!((w.helix_left_share.ring_planet[0].max - 0.6).abs() < 1e-15);
     }
+
+    #[test]
+    fn the_parabola_finds_a_sinusoid_peak_between_samples() {
+        // sl(t) = 1.2 + A cos(w t + phi) sampled at 40 points per period, for 50 phases: the
+        // sampled maximum misses up to A (1 - cos(pi / 40)) = 3.1e-3 A; the parabola through
+        // the three samples around it leaves at most about (2 pi / 40)^4 / 48 = 1.3e-5 A
+        // (Taylor: cos x = 1 - x^2/2 + x^4/24, the quartic term against the fitted quadratic).
+        let amp = 0.05;
+        let h = 1.0 / 40.0;
+        let w = 2.0 * std::f64::consts::PI;
+        let (mut worst_raw, mut worst_fit): (f64, f64) = (0.0, 0.0);
+        for k in 0..50 {
+            let phi = 0.3 + k as f64 / 50.0 * w * h;
+            let mut raw = WindowAccumulator::default();
+            for i in 0..80 {
+                let t = i as f64 * h;
+                let v = 1.2 + amp * (w * t + phi).cos();
+                raw.add(t, &[v]);
+            }
+            let raw_max = raw.finish().unwrap().global_sl;
+            // The refinement itself, through the parabola over each interior sample.
+            let mut best = raw_max;
+            for i in 1..79 {
+                let t = [(i - 1) as f64 * h, i as f64 * h, (i + 1) as f64 * h];
+                let f = |t: f64| 1.2 + amp * (w * t + phi).cos();
+                if let Some((_, v)) = parabola_max(t, f(t[0]), f(t[1]), f(t[2])) {
+                    best = best.max(v);
+                }
+            }
+            worst_raw = worst_raw.max(1.2 + amp - raw_max);
+            worst_fit = worst_fit.max((1.2 + amp - best).abs());
+        }
+        assert!(worst_raw > 1e-3 * amp, "{worst_raw}");
+        assert!(worst_fit < 1.5e-5 * amp, "{worst_fit}");
+    }
+
+    #[test]
+    fn refined_maximum_reaches_the_accumulator() {
+        // Three planets, one whose share peaks between samples: the refined global SL is above
+        // every sampled value and the RK4-style accumulator (refine off) keeps the sampled one.
+        let lay = Layout {
+            planets: 3,
+            drivetrain: false,
+        };
+        let mut on = LoadSharingAccumulator::with_options(&lay, true, true);
+        let mut off = LoadSharingAccumulator::new(&lay);
+        for x in [0.7f64, 0.9, 1.1, 1.3] {
+            // Planet 1 carries 1 + 0.1 (1 - (x - 1)^2): peak at x = 1, between 0.9 and 1.1.
+            let bump = 0.1 * (1.0 - (x - 1.0).powi(2));
+            let mut f = vec![1.0; lay.meshes()];
+            for (m, s) in PerMeshSide::<()>::KEYS {
+                f[lay.mesh_index(m, s, 0)] = 1.0 + bump;
+            }
+            on.add(x, &f);
+            off.add(x, &f);
+        }
+        let (a, _) = on.finish().unwrap();
+        let (b, _) = off.finish().unwrap();
+        assert!(a.rp_left.global_sl > b.rp_left.global_sl);
+        // Exact: sl_1 = 3 (1 + b) / (3 + b) is maximal at b = 0.1.
+        let want = 3.0 * 1.1 / 3.1;
+        assert!((a.rp_left.global_sl - want).abs() < 2e-4, "{}", a.rp_left.global_sl);
+    }
 }

@@ -915,6 +915,20 @@ fn choose_step(
     Ok((h, per_out, n_out, limit))
 }
 
+/// Every torque of the series within the one bound of the gearbox
+/// ([`crate::GearboxConfig::torque_bound_n_m`]); a constant names `torque_n_m`, a series its
+/// sample.
+fn check_torque_bound(model: &GearModel, torque: &TorqueSeries) -> Result<(), GearError> {
+    let c = &model.config;
+    if torque.torque_n_m.len() == 1 {
+        return Ok(c.check_torque("torque_n_m", torque.torque_n_m[0])?);
+    }
+    for (i, (&t, &q)) in torque.time_s.iter().zip(&torque.torque_n_m).enumerate() {
+        c.check_torque(&format!("torque series sample {i} (t = {t} s)"), q)?;
+    }
+    Ok(())
+}
+
 /// The initial state: given, or the static equilibrium at t = 0 at rest.
 pub(crate) fn initial_state(
     model: &GearModel,
@@ -975,6 +989,7 @@ pub fn integrate<R: Recorder>(
     use windtrain_core::Validate;
     sim.validate()?;
     torque.check()?;
+    check_torque_bound(model, torque)?;
     if sim.integrator == crate::GearIntegrator::Exact {
         return crate::discrete::integrate_exact(model, torque, sim, progress, initial, recorder);
     }

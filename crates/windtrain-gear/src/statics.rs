@@ -97,11 +97,8 @@ impl GearModel {
         carrier_torque_n_m: f64,
         t_s: f64,
     ) -> Result<StaticSolution, GearError> {
-        if !carrier_torque_n_m.is_finite() {
-            return Err(GearError::Torque(format!(
-                "carrier torque {carrier_torque_n_m} N m is not finite"
-            )));
-        }
+        self.config
+            .check_torque("carrier_torque_n_m", carrier_torque_n_m)?;
         if carrier_torque_n_m <= 0.0 {
             return Err(GearError::Torque(format!(
                 "carrier torque {carrier_torque_n_m} N m does not drive the gearbox: static load sharing needs a positive torque"

@@ -496,8 +496,9 @@ fn the_refined_maximum_agrees_with_a_fine_rk4_on_a_stiff_set() {
     // here, so its sampled maximum is within (w h)^2 / 2 = 2e-8 of the oscillation's peak and
     // its forces agree with the exact ones to 1e-12 (review section 3): it is the reference.
     // The parabola through the three steps around each maximum leaves (w h)^4 / 48 of the sl
-    // oscillation (w h = 2 pi / 42: 1e-5 relative, a few 1e-7 of SL here); 1e-5 of SL is the
-    // level the calibration tolerance (1e-4) needs, with margin.
+    // oscillation (w h = 2 pi / 42: 1e-5 relative; the unit test of the parabola checks it on a
+    // sinusoid). Measured here: 4e-9 refined against 6.1e-7 at the steps only, so 1e-7 fails
+    // without the refinement and leaves a factor 25; the level is 1e-5.
     let cfg = GearboxConfig {
         planet_coupling_n_per_m: 1e10,
         te_stagger_rad: std::f64::consts::PI,
@@ -529,5 +530,5 @@ fn the_refined_maximum_agrees_with_a_fine_rk4_on_a_stiff_set() {
         worst = worst.max((y - x).abs());
     }
     assert!(a.global.rp_left > 1.1, "the case must share unequally");
-    assert!(worst < 1e-5, "{worst}");
+    assert!(worst < 1e-7, "{worst}");
 }
