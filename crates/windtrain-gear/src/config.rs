@@ -127,6 +127,11 @@ pub struct GearboxConfig {
     pub ring_coupling_n_per_m: f64,
     /// Support and coupling damping as C = this * K, in seconds (paper: 0.2 % -> 0.002 s).
     pub support_damping_s: f64,
+    /// Support and coupling damping as a damping ratio instead (dimensionless, e.g. 0.02-0.05):
+    /// per support and coupling, C = 2 zeta sqrt(K m) with m the supported member's mass (or
+    /// inertia; a planet bearing: the planet half; a left/right coupling: the reduced mass of
+    /// the two halves). `None` (default): the paper's C = `support_damping_s` K.
+    pub support_damping_ratio: Option<f64>,
     /// Sun-planet transmission-error amplitudes per mesh harmonic l = 1, 2, ... in metres.
     pub te_sun_planet_m: Vec<f64>,
     /// Ring-planet transmission-error amplitudes per mesh harmonic in metres.
@@ -250,6 +255,7 @@ impl Default for GearboxConfig {
             planet_coupling_n_per_m: 1e8,
             ring_coupling_n_per_m: 1e9,
             support_damping_s: 0.002,
+            support_damping_ratio: None,
             te_sun_planet_m: vec![5e-6],
             te_ring_planet_m: vec![5e-6],
             te_sun_planet_phase_rad: 0.0,
@@ -562,6 +568,9 @@ impl Validate for GearboxConfig {
             "N/m",
         )?;
         in_range("support_damping_s", self.support_damping_s, 0.0, 0.1, "s")?;
+        if let Some(z) = self.support_damping_ratio {
+            in_range("support_damping_ratio", z, 0.0, 10.0, "(dimensionless)")?;
+        }
         in_range_usize("te_sun_planet_m", self.te_sun_planet_m.len(), 0, 50)?;
         in_range_usize("te_ring_planet_m", self.te_ring_planet_m.len(), 0, 50)?;
         for (i, a) in self.te_sun_planet_m.iter().enumerate() {

@@ -408,10 +408,10 @@ impl GearModel {
             );
         }
         let mass = mass_diagonal(c, &lay);
-        let (diag_k, diag_c) = supports(c, &lay, &g);
+        let (diag_k, diag_c) = supports(c, &lay, &g, &mass);
         let error_sources = ErrorSources::resolve(c);
-        let mut springs = couplings(c, &lay, &g);
-        let bearing = planet_bearings(c, &lay, &g, &psi, &error_sources, &mut springs);
+        let mut springs = couplings(c, &lay, &g, &mass);
+        let bearing = planet_bearings(c, &lay, &g, &psi, &error_sources, &mass, &mut springs);
         let meshes = meshes(c, &lay, &g, &psi, &stiff);
         let rigid_mode = rigid_mode(&lay, &g);
         let errors = error_excitation(c, &lay, &error_sources, &meshes);
@@ -798,9 +798,24 @@ fn mass_diagonal(c: &GearboxConfig, lay: &Layout) -> Vec<f64> {
     mass
 }
 
+/// Damping of a support or coupling of stiffness `k` (N/m, or N m/rad with `m` an inertia) on a
+/// member of (reduced) mass `m` (kg): 2 zeta sqrt(k m) with `support_damping_ratio`, else the
+/// paper's support_damping_s k.
+fn support_c(c: &GearboxConfig, k: f64, m: f64) -> f64 {
+    match c.support_damping_ratio {
+        Some(z) => 2.0 * z * (k * m).sqrt(),
+        None => c.support_damping_s * k,
+    }
+}
+
 /// Supports to ground (diagonal stiffness and damping, eqs. 10-16): sun, ring and carrier
-/// translations, the ring's torsion at its base circle; damping C = support_damping_s K.
-fn supports(c: &GearboxConfig, lay: &Layout, g: &Geometry) -> (Vec<f64>, Vec<f64>) {
+/// translations, the ring's torsion at its base circle; damping [`support_c`] on each DOF's mass.
+fn supports(
+    c: &GearboxConfig,
+    lay: &Layout,
+    g: &Geometry,
+    mass: &[f64],
+) -> (Vec<f64>, Vec<f64>) {
     let rbr = g.ring_base_radius_m;
     let mut diag_k = vec![0.0; lay.dofs()];
     for s in Side::BOTH {
@@ -813,7 +828,11 @@ fn supports(c: &GearboxConfig, lay: &Layout, g: &Geometry) -> (Vec<f64>, Vec<f64
     for j in 0..3 {
         diag_k[lay.carrier() + j] = c.carrier_support_n_per_m;
     }
-    let mut diag_c: Vec<f64> = diag_k.iter().map(|k| c.support_damping_s * k).collect();
+    let mut diag_c: Vec<f64> = diag_k
+        .iter()
+        .zip(mass)
+        .map(|(&k, &m)| support_c(c, k, m))
+        .collect();
     if lay.drivetrain {
         // Generator torque law T_g = T_ref + D * (generator speed deviation).
         diag_c[lay.generator()] = c.generator_damping_n_m_s_per_rad;
@@ -823,17 +842,16 @@ fn supports(c: &GearboxConfig, lay: &Layout, g: &Geometry) -> (Vec<f64>, Vec<f64
 
 /// L/R couplings of each member (eq. 8: axial, and torsional at the base circle), and the
 /// drivetrain's low- and high-speed shafts.
-fn couplings(c: &GearboxConfig, lay: &Layout, g: &Geometry) -> Vec<Spring> {
-    let eta_c = c.support_damping_s;
+fn couplings(c: &GearboxConfig, lay: &Layout, g: &Geometry, mass: &[f64]) -> Vec<Spring> {
     let mut springs = Vec::new();
     let mut couple = |i_l: usize, i_r: usize, rb: f64, k: f64| {
-        // eq. 8: k (z_L - z_R)^2 / 2 + k rb^2 (theta_L - theta_R)^2 / 2
-        springs.push(Spring::new(
-            &[(i_l + 2, 1.0), (i_r + 2, -1.0)],
-            k,
-            eta_c * k,
-        ));
-        springs.push(Spring::new(&[(i_l + 3, rb), (i_r + 3, -rb)], k, eta_c * k));
+        // eq. 8: k (z_L - z_R)^2 / 2 + k rb^2 (theta_L - theta_R)^2 / 2. Reduced masses of the
+        // two equal halves: m / 2 axially, I / (2 rb^2) on the base-circle arc rb theta.
+        let (m_ax, i_t) = (mass[i_l + 2], mass[i_l + 3]);
+        let c_ax = support_c(c, k, 0.5 * m_ax);
+        let c_t = support_c(c, k, 0.5 * i_t / (rb * rb));
+        springs.push(Spring::new(&[(i_l + 2, 1.0), (i_r + 2, -1.0)], k, c_ax));
+        springs.push(Spring::new(&[(i_l + 3, rb), (i_r + 3, -rb)], k, c_t));
     };
     couple(
         lay.sun(Side::Left),
@@ -899,10 +917,12 @@ fn planet_bearings(
     g: &Geometry,
     psi: &[f64],
     errors: &ErrorSources,
+    mass: &[f64],
     springs: &mut Vec<Spring>,
 ) -> Vec<usize> {
     let kp = c.planet_support_n_per_m;
-    let cp = c.support_damping_s * kp;
+    // The planet half's mass (the carrier, shared by every planet, is heavier).
+    let cp = support_c(c, kp, mass[lay.planet(0, Side::Left)]);
     let (ic, rc) = (lay.carrier(), g.carrier_radius_m);
     let mut bearing = Vec::with_capacity(6 * lay.planets);
     for (p, &ps) in psi.iter().enumerate() {

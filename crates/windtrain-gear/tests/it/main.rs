@@ -11,3 +11,4 @@ mod gear_nonlinear;
 mod gear_physics;
 mod load_sharing;
 mod modes_conditioning;
+mod support_damping;
