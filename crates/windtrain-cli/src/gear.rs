@@ -53,7 +53,8 @@ enum GearCommand {
     Modes(ModesArgs),
     /// Static mesh forces per planet, side and mesh, and the load-sharing coefficients.
     Static(StaticArgs),
-    /// Time simulation (RK4) under a constant or given carrier torque.
+    /// Time simulation (RK4, or the exact discretisation with gear_solver.integrator = "exact")
+    /// under a constant or given carrier torque.
     Simulate(SimulateArgs),
 }
 
@@ -108,7 +109,8 @@ struct SimulateArgs {
     /// Output sample rate in Hz (overrides gear_solver.output_rate_hz).
     #[arg(long, value_name = "HZ")]
     output_rate_hz: Option<f64>,
-    /// Fixed RK4 step in s (default: automatic from the stability limit).
+    /// Step in s (RK4: fixed step, default automatic from the stability limit; exact
+    /// integrator: an upper bound of its step).
     #[arg(long, value_name = "S")]
     step_s: Option<f64>,
     /// Output directory for the CSV time series and summary.json.
@@ -131,6 +133,33 @@ pub fn run(a: Args) -> CliResult {
     }
 }
 
+/// The gear configuration of `--config`: a gear file (sections `gearbox`, `gear_solver`) or a
+/// full scenario file, of which the `gearbox` and `gear_solver` sections are used (review L9).
+fn load_config(common: &Common) -> Result<GearCommandConfig, CliError> {
+    let first = match common.load::<GearCommandConfig>() {
+        Ok(c) => return Ok(c),
+        Err(e) => e,
+    };
+    if common.config.is_none() {
+        return Err(first);
+    }
+    match common.load::<windtrain_study::scenario::Scenario>() {
+        Ok(s) => Ok(GearCommandConfig {
+            gearbox: s.gearbox,
+            gear_solver: s.gear_solver,
+        }),
+        // A scenario file with an error of its own: its message; else the gear file's.
+        Err(e)
+            if first
+                .to_string()
+                .contains("expected `gearbox` or `gear_solver`") =>
+        {
+            Err(e)
+        }
+        Err(_) => Err(first),
+    }
+}
+
 fn build(gearbox: &GearboxConfig, common: &Common) -> Result<GearModel, CliError> {
     let model = GearModel::new(gearbox).map_err(|e| match e {
         // The model's own field names, in this command's sections.
@@ -150,8 +179,61 @@ fn class_name(c: ModeClass) -> &'static str {
     }
 }
 
+/// Natural frequencies with the gyroscopic matrix (when `gearbox.gyroscopic` is on).
+struct Gyroscopic {
+    /// Per mode of the K, M list (same order): the quadratic eigenproblem's frequency of the
+    /// same rank among the elastic modes, Hz (None for the rigid-body mode).
+    at_rated: Vec<Option<f64>>,
+    /// Elastic frequencies at each Campbell speed, `[speed][mode]`, Hz (speed 0: those of K, M).
+    per_speed: Vec<Vec<f64>>,
+}
+
+/// The quadratic eigenproblem's frequencies (`GearModel::gyroscopic_frequencies_hz`, a
+/// first-order companion form) at the configured speed and at every Campbell speed; None when
+/// the option is off.
+fn gyroscopic_frequencies(
+    gearbox: &GearboxConfig,
+    model: &GearModel,
+    speeds: &[f64],
+) -> Result<Option<Gyroscopic>, CliError> {
+    if !model.has_gyroscopic() {
+        return Ok(None);
+    }
+    let modes = model.modal_analysis()?.modes;
+    let f = model.gyroscopic_frequencies_hz()?;
+    let mut next = f.iter();
+    let at_rated = modes
+        .iter()
+        .map(|m| {
+            if m.class == ModeClass::RigidBody {
+                None
+            } else {
+                next.next().copied()
+            }
+        })
+        .collect();
+    let mut per_speed = Vec::with_capacity(speeds.len());
+    for &rpm in speeds {
+        // At standstill the gyroscopic terms vanish: the frequencies of K, M.
+        let cfg = GearboxConfig {
+            carrier_speed_rpm: if rpm > 0.0 {
+                rpm
+            } else {
+                gearbox.carrier_speed_rpm
+            },
+            gyroscopic: rpm > 0.0,
+            ..gearbox.clone()
+        };
+        per_speed.push(GearModel::new(&cfg)?.gyroscopic_frequencies_hz()?);
+    }
+    Ok(Some(Gyroscopic {
+        at_rated,
+        per_speed,
+    }))
+}
+
 fn run_modes(a: ModesArgs) -> CliResult {
-    let mut cfg: GearCommandConfig = a.common.load()?;
+    let mut cfg = load_config(&a.common)?;
     if let Some(n) = a.planets {
         cfg.gearbox.planet_count = n;
     }
@@ -166,9 +248,11 @@ fn run_modes(a: ModesArgs) -> CliResult {
     let modes = &analysis.modes;
     let fm = cfg.gearbox.mesh_frequency_hz();
     let rpm = cfg.gearbox.carrier_speed_rpm;
-    // Campbell table: natural frequencies do not depend on speed in this model (gyroscopic and
-    // centripetal terms neglected); the mesh harmonics l f_m grow linearly with it.
+    // Campbell table: the mesh harmonics l f_m grow linearly with the carrier speed. Without
+    // `gyroscopic` the natural frequencies do not depend on it; with it they come from the
+    // quadratic eigenproblem at every speed of the table (`campbell.natural_frequencies_hz`).
     let speeds: Vec<f64> = (0..=12).map(|i| 1.5 * rpm * i as f64 / 12.0).collect();
+    let gyro = gyroscopic_frequencies(&cfg.gearbox, &model, &speeds)?;
     let zr = cfg.gearbox.ring_teeth as f64;
     let harmonics: Vec<serde_json::Value> = (1..=6)
         .map(|l| {
@@ -205,6 +289,9 @@ fn run_modes(a: ModesArgs) -> CliResult {
                 "multiplicity": m.multiplicity,
                 "purity": m.purity,
             });
+            if let Some(f) = gyro.as_ref().and_then(|g| g.at_rated[i]) {
+                v["gyroscopic_frequency_hz"] = serde_json::json!(f);
+            }
             if a.shapes {
                 v["shape"] = serde_json::json!(m.shape);
             }
@@ -216,11 +303,20 @@ fn run_modes(a: ModesArgs) -> CliResult {
         "planet_count": cfg.gearbox.planet_count,
         "equally_spaced": cfg.gearbox.equally_spaced(),
         "mesh_frequency_hz": fm,
-        "gyroscopic_terms": "neglected (frequencies valid at zero carrier speed)",
+        "gyroscopic_terms": if gyro.is_some() {
+            "included: M s^2 + G s + K q = 0 with the carrier-frame Coriolis matrix G and the centripetal K (gyroscopic_frequency_hz per mode; frequency_hz and the classes are those of K, M)"
+        } else {
+            "neglected (gearbox.gyroscopic off: frequencies valid at zero carrier speed)"
+        },
         "condition_number": analysis.condition_number,
         "lowest_frequency_relative_error_bound": analysis.relative_error,
         "modes": list,
-        "campbell": { "carrier_speed_rpm": speeds, "mesh_harmonics": harmonics, "crossings": crossings },
+        "campbell": {
+            "carrier_speed_rpm": speeds,
+            "mesh_harmonics": harmonics,
+            "crossings": crossings,
+            "natural_frequencies_hz": gyro.as_ref().map(|g| &g.per_speed),
+        },
         "warnings": model.warnings,
     });
     let mut text = format!(
@@ -235,13 +331,32 @@ fn run_modes(a: ModesArgs) -> CliResult {
     );
     let _ = writeln!(
         text,
-        "{:>5} {:>12} {:>14} {:>3} {:>4}",
-        "mode", "freq_hz", "class", "k", "mult"
+        "{}",
+        if gyro.is_some() {
+            "gyroscopic terms included: gyro_hz from M s^2 + G s + K = 0 (split pairs), freq_hz of K, M"
+        } else {
+            "gyroscopic terms neglected (gearbox.gyroscopic off)"
+        }
+    );
+    let _ = writeln!(
+        text,
+        "{:>5} {:>12} {:>14} {:>3} {:>4}{}",
+        "mode",
+        "freq_hz",
+        "class",
+        "k",
+        "mult",
+        if gyro.is_some() { "      gyro_hz" } else { "" }
     );
     for (i, m) in modes.iter().enumerate() {
+        let g = match gyro.as_ref().map(|g| g.at_rated[i]) {
+            Some(Some(f)) => format!(" {f:>12.3}"),
+            Some(None) => format!(" {:>12}", "-"),
+            None => String::new(),
+        };
         let _ = writeln!(
             text,
-            "{i:>5} {:>12.3} {:>14} {:>3} {:>4}",
+            "{i:>5} {:>12.3} {:>14} {:>3} {:>4}{g}",
             m.frequency_hz,
             class_name(m.class),
             m.harmonic,
@@ -252,7 +367,7 @@ fn run_modes(a: ModesArgs) -> CliResult {
 }
 
 fn run_static(a: StaticArgs) -> CliResult {
-    let cfg: GearCommandConfig = a.common.load()?;
+    let cfg = load_config(&a.common)?;
     let model = build(&cfg.gearbox, &a.common)?;
     let t = a
         .torque_n_m
@@ -388,8 +503,43 @@ fn dof_unit(name: &str) -> &'static str {
     if name.ends_with("theta") { "rad" } else { "m" }
 }
 
+/// "N RK4 steps of h s (stability limit ...)" or "N exact-discretisation steps of h s (...)".
+fn steps_line(run: &GearRun) -> String {
+    match run.integrator {
+        windtrain_gear::GearIntegrator::Exact => format!(
+            "{} exact-discretisation steps of {:.4e} s (no stability limit applies)",
+            run.step_count, run.step_s
+        ),
+        windtrain_gear::GearIntegrator::Rk4 => format!(
+            "{} RK4 steps of {:.4e} s (stability limit {})",
+            run.step_count,
+            run.step_s,
+            run.step_limit_s
+                .map(|l| format!("{l:.4e} s"))
+                .unwrap_or_else(|| "not computed: step given".into())
+        ),
+    }
+}
+
+/// The global SL line; with a pulling contact "INVALID" with the count, and the computed maxima
+/// labelled as not load sharing.
+fn sl_line(run: &GearRun) -> String {
+    if run.valid {
+        let g = run.global;
+        return format!(
+            "global SL: sp L {:.6} sp R {:.6} rp L {:.6} rp R {:.6}",
+            g.sp_left, g.sp_right, g.rp_left, g.rp_right
+        );
+    }
+    let c = run.load_sharing.map(|w| w.computed_sl);
+    format!(
+        "global SL: INVALID: a mesh force was tensile (the linear teeth pull) in {} of {} window steps, so eq. 39-40 are not load sharing here (computed maxima, not results: sp L {:.4} sp R {:.4} rp L {:.4} rp R {:.4}); reduce the errors or the load asymmetry, or set gearbox.contact_loss = true",
+        run.tensile_samples, run.window_samples, c.sp_left, c.sp_right, c.rp_left, c.rp_right
+    )
+}
+
 fn run_simulate(a: SimulateArgs) -> CliResult {
-    let mut cfg: GearCommandConfig = a.common.load()?;
+    let mut cfg = load_config(&a.common)?;
     if let Some(d) = a.duration_s {
         cfg.gear_solver.duration_s = d;
     }
@@ -469,6 +619,9 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
         "window_start_s": sim.transient_s,
         "window_samples": run.window_samples,
         "unloaded_samples": run.unloaded_samples,
+        "valid": run.valid,
+        "tensile_samples": run.tensile_samples,
+        "integrator": run.integrator,
         "step_s": run.step_s,
         "step_limit_s": run.step_limit_s,
         "step_count": run.step_count,
@@ -487,20 +640,12 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
         "bearing_forces.csv",
         "summary.json",
     ])?;
-    let g = run.global;
     let text = format!(
-        "simulated {:.3} s in {:.2} s wall: {} RK4 steps of {:.4e} s (stability limit {})\nglobal SL: sp L {:.6} sp R {:.6} rp L {:.6} rp R {:.6}\nwrote {}",
+        "simulated {:.3} s in {:.2} s wall: {}\n{}\nwrote {}",
         run.time_s.last().copied().unwrap_or(0.0),
         wall,
-        run.step_count,
-        run.step_s,
-        run.step_limit_s
-            .map(|l| format!("{l:.4e} s"))
-            .unwrap_or_else(|| "not computed: step given".into()),
-        g.sp_left,
-        g.sp_right,
-        g.rp_left,
-        g.rp_right,
+        steps_line(&run),
+        sl_line(&run),
         a.out.display()
     );
     a.common.report(&summary, &text)

@@ -316,7 +316,7 @@ impl GearboxConfig {
         }
         Err(ConfigError::out_of_range(
             field,
-            torque_n_m,
+            format!("{torque_n_m:.4e}"),
             &format!(
                 "finite N m of magnitude at most {b:.4e} ({MAX_TORQUE_FACTOR} x the nominal carrier torque input_power_w / carrier speed)"
             ),

@@ -49,8 +49,8 @@ use crate::config::{GearSimConfig, MeshStiffnessVariation};
 use crate::loadsharing::{LoadSharingAccumulator, sl_sample};
 use crate::model::{GearModel, harmonic_table};
 use crate::simulate::{
-    Integration, MAX_OUTPUT_SAMPLES, MAX_RK4_STEPS, Recorder, Sample, TorqueCursor, TorqueSeries, close_window,
-    initial_state, remove_rigid, series_mean,
+    Integration, MAX_OUTPUT_SAMPLES, MAX_RK4_STEPS, Recorder, Sample, TorqueCursor, TorqueSeries,
+    close_window, initial_state, remove_rigid, series_mean,
 };
 
 /// Steps per period of the highest transmission-error harmonic at most (40: a sampled sinusoid's
@@ -332,15 +332,16 @@ pub fn typical_interval_s(torque: &TorqueSeries) -> f64 {
 
 /// What sets the exact step (the smallest of the module's limits), for messages.
 fn step_cause(dt_out: f64, user: Option<f64>, harmonic: f64, dt_tq: f64) -> String {
-    let target = dt_out.min(user.unwrap_or(f64::INFINITY)).min(harmonic).min(dt_tq);
+    let target = dt_out
+        .min(user.unwrap_or(f64::INFINITY))
+        .min(harmonic)
+        .min(dt_tq);
     if Some(target) == user {
         format!("the given step_s = {target:.3e} s")
     } else if target == dt_tq {
         format!("the torque series' typical sample interval {target:.3e} s")
     } else if target == harmonic {
-        format!(
-            "1 / ({SL_POINTS_PER_PERIOD} x the highest excitation frequency) = {target:.3e} s"
-        )
+        format!("1 / ({SL_POINTS_PER_PERIOD} x the highest excitation frequency) = {target:.3e} s")
     } else {
         format!("the output interval 1 / output_rate_hz = {target:.3e} s")
     }
@@ -378,9 +379,13 @@ pub fn exact_step(
     let per_out = ((dt_out / target) * (1.0 - 1e-12)).ceil().max(1.0);
     let n_out = (sim.duration_s * sim.output_rate_hz).round().max(1.0);
     let steps = per_out * n_out;
-    if !(steps <= MAX_RK4_STEPS as f64) {
+    if steps.is_nan() || steps > MAX_RK4_STEPS as f64 {
         return Err(GearError::Config(ConfigError::inconsistent(
-            &["gear_solver.duration_s", "gear_solver.output_rate_hz", "gear_solver.step_s"],
+            &[
+                "gear_solver.duration_s",
+                "gear_solver.output_rate_hz",
+                "gear_solver.step_s",
+            ],
             format!(
                 "the exact integrator would take {steps:.3e} steps over {} s, above the limit of {MAX_RK4_STEPS} (the RK4 bound); the step is set by {}; shorten duration_s, lower output_rate_hz or give a larger step",
                 sim.duration_s,

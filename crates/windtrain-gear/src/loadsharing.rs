@@ -726,6 +726,10 @@ mod tests {
         assert!(a.rp_left.global_sl > b.rp_left.global_sl);
         // Exact: sl_1 = 3 (1 + b) / (3 + b) is maximal at b = 0.1.
         let want = 3.0 * 1.1 / 3.1;
-        assert!((a.rp_left.global_sl - want).abs() < 2e-4, "{}", a.rp_left.global_sl);
+        assert!(
+            (a.rp_left.global_sl - want).abs() < 2e-4,
+            "{}",
+            a.rp_left.global_sl
+        );
     }
 }

@@ -810,12 +810,7 @@ fn support_c(c: &GearboxConfig, k: f64, m: f64) -> f64 {
 
 /// Supports to ground (diagonal stiffness and damping, eqs. 10-16): sun, ring and carrier
 /// translations, the ring's torsion at its base circle; damping [`support_c`] on each DOF's mass.
-fn supports(
-    c: &GearboxConfig,
-    lay: &Layout,
-    g: &Geometry,
-    mass: &[f64],
-) -> (Vec<f64>, Vec<f64>) {
+fn supports(c: &GearboxConfig, lay: &Layout, g: &Geometry, mass: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let rbr = g.ring_base_radius_m;
     let mut diag_k = vec![0.0; lay.dofs()];
     for s in Side::BOTH {

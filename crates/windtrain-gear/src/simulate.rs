@@ -1032,7 +1032,8 @@ pub fn integrate<R: Recorder>(
     record(0.0, &q, &v, &mut rhs, recorder);
 
     let t_window = sim.transient_s - 1e-12 * dt_out;
-    let mut ls = LoadSharingAccumulator::with_options(&model.layout, !model.config.contact_loss, false);
+    let mut ls =
+        LoadSharingAccumulator::with_options(&model.layout, !model.config.contact_loss, false);
     let (mut torque_sum, mut torque_n) = (0.0, 0usize);
     let mut rk = Rk4::new(n, nm);
     let mut step: u64 = 0;

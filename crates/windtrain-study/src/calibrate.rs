@@ -439,6 +439,17 @@ fn check_spec(
             )
             .into());
         }
+        // Every quantity is a maximum of sl_i, whose planet mean is 1 and which cannot exceed
+        // N (one planet carrying everything): a target outside [1, N] is no load sharing.
+        let n = base.gearbox.planet_count as f64;
+        if !(1.0..=n).contains(&t.value) {
+            return Err(ConfigError::out_of_range(
+                &format!("target[{i}].value ({})", t.quantity),
+                t.value,
+                &format!("[1, {n}]: a load-sharing maximum is at least 1 and at most planet_count"),
+            )
+            .into());
+        }
         quantities.push(q);
     }
     let tree = base.to_value()?;

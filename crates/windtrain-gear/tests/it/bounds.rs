@@ -62,7 +62,10 @@ fn absurd_torques_are_refused_at_every_entry_with_the_same_bound() {
     let bound = cfg.torque_bound_n_m();
     assert!((bound / cfg.nominal_carrier_torque_n_m() - 100.0).abs() < 1e-12);
     let e = m.static_solution(1e33).unwrap_err().to_string();
-    assert!(e.contains("carrier_torque_n_m") && e.contains(&format!("{bound:.4e}")), "{e}");
+    assert!(
+        e.contains("carrier_torque_n_m") && e.contains(&format!("{bound:.4e}")),
+        "{e}"
+    );
     let sim = GearSimConfig {
         duration_s: 0.05,
         transient_s: 0.0,
@@ -71,7 +74,10 @@ fn absurd_torques_are_refused_at_every_entry_with_the_same_bound() {
     let e = simulate(&m, &TorqueSeries::constant(-1e33), &sim, &Progress::new())
         .unwrap_err()
         .to_string();
-    assert!(e.contains("torque_n_m") && e.contains(&format!("{bound:.4e}")), "{e}");
+    assert!(
+        e.contains("torque_n_m") && e.contains(&format!("{bound:.4e}")),
+        "{e}"
+    );
     let series = TorqueSeries {
         time_s: vec![0.0, 0.02, 0.05],
         torque_n_m: vec![1e6, 1e33, 1e6],
@@ -79,7 +85,10 @@ fn absurd_torques_are_refused_at_every_entry_with_the_same_bound() {
     let e = simulate(&m, &series, &sim, &Progress::new())
         .unwrap_err()
         .to_string();
-    assert!(e.contains("sample 1") && e.contains(&format!("{bound:.4e}")), "{e}");
+    assert!(
+        e.contains("sample 1") && e.contains(&format!("{bound:.4e}")),
+        "{e}"
+    );
     // Just inside the bound is accepted (static: linear, so its SL is that of any torque).
     assert!(m.static_solution(0.999 * bound).is_ok());
     // The drivetrain's generator torque at the sun shaft: the bound over the ratio.

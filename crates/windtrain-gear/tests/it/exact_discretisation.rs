@@ -518,7 +518,10 @@ fn the_refined_maximum_agrees_with_a_fine_rk4_on_a_stiff_set() {
     let b = simulate(&m, &torque, &s_ex, &Progress::new()).unwrap();
     let mut worst: f64 = 0.0;
     for ((k, s, x), (_, _, y)) in a.global.iter().zip(b.global.iter()) {
-        eprintln!("SL {k:?} {s:?}: rk4 {x:.8} exact {y:.8}, diff {:.2e}", y - x);
+        eprintln!(
+            "SL {k:?} {s:?}: rk4 {x:.8} exact {y:.8}, diff {:.2e}",
+            y - x
+        );
         worst = worst.max((y - x).abs());
     }
     for m_kind in [MeshKind::SunPlanet, MeshKind::RingPlanet] {

@@ -300,7 +300,7 @@ fn pulling_case() -> GearboxConfig {
         ring_support_n_per_m: 1e10,
         carrier_support_n_per_m: 1e10,
         planet_coupling_n_per_m: 1e10,
-        te_stagger_rad: 3.14159,
+        te_stagger_rad: std::f64::consts::PI,
         ..Default::default()
     }
 }

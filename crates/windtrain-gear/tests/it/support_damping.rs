@@ -56,7 +56,10 @@ fn a_damping_ratio_gives_that_ratio_per_support_and_frees_the_rk4_step() {
     let i = lay.ring(Side::Left);
     let m = paper.mass_diagonal()[i];
     let k = 1e10;
-    let (cp, cr) = (paper.damping_matrix()[(i, i)], ratio.damping_matrix()[(i, i)]);
+    let (cp, cr) = (
+        paper.damping_matrix()[(i, i)],
+        ratio.damping_matrix()[(i, i)],
+    );
     let support_paper = 0.002 * k;
     let mesh = cp - support_paper;
     let zeta_paper = support_paper / (2.0 * (k * m).sqrt());

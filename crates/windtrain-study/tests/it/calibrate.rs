@@ -273,6 +273,18 @@ fn bad_specs_name_the_field() {
         ..CalibrationSpec::default()
     });
     assert!(e.contains("target"), "{e}");
+    // Review L6: 0.9 ran to INFEASIBLE and 3.5 (above N = 3) was "met" with pulling teeth.
+    for v in [0.9, 3.5] {
+        let e = err(CalibrationSpec {
+            target: vec![target("rp_left", v)],
+            free: vec![ok_free()],
+            ..CalibrationSpec::default()
+        });
+        assert!(
+            e.contains("target[0].value (rp_left)") && e.contains("[1, 3]"),
+            "{e}"
+        );
+    }
 }
 
 #[test]
