@@ -127,6 +127,11 @@ pub struct GearboxConfig {
     pub ring_coupling_n_per_m: f64,
     /// Support and coupling damping as C = this * K, in seconds (paper: 0.2 % -> 0.002 s).
     pub support_damping_s: f64,
+    /// Support and coupling damping as a damping ratio instead (dimensionless, e.g. 0.02-0.05):
+    /// per support and coupling, C = 2 zeta sqrt(K m) with m the supported member's mass (or
+    /// inertia; a planet bearing: the planet half; a left/right coupling: the reduced mass of
+    /// the two halves). `None` (default): the paper's C = `support_damping_s` K.
+    pub support_damping_ratio: Option<f64>,
     /// Sun-planet transmission-error amplitudes per mesh harmonic l = 1, 2, ... in metres.
     pub te_sun_planet_m: Vec<f64>,
     /// Ring-planet transmission-error amplitudes per mesh harmonic in metres.
@@ -250,6 +255,7 @@ impl Default for GearboxConfig {
             planet_coupling_n_per_m: 1e8,
             ring_coupling_n_per_m: 1e9,
             support_damping_s: 0.002,
+            support_damping_ratio: None,
             te_sun_planet_m: vec![5e-6],
             te_ring_planet_m: vec![5e-6],
             te_sun_planet_phase_rad: 0.0,
@@ -293,6 +299,28 @@ impl GearboxConfig {
     /// Nominal carrier torque P / Omega_c in N m (1.302e6 for the paper's 1500 kW at 11 rpm).
     pub fn nominal_carrier_torque_n_m(&self) -> f64 {
         self.input_power_w / self.carrier_speed_rad_s()
+    }
+
+    /// Largest carrier (or rotor) torque magnitude any entry point accepts, N m:
+    /// [`MAX_TORQUE_FACTOR`] times the nominal carrier torque.
+    pub fn torque_bound_n_m(&self) -> f64 {
+        MAX_TORQUE_FACTOR * self.nominal_carrier_torque_n_m()
+    }
+
+    /// Refuse a carrier torque (N m) that is not finite or above [`Self::torque_bound_n_m`] in
+    /// magnitude, naming `field` and the allowed range.
+    pub fn check_torque(&self, field: &str, torque_n_m: f64) -> Result<(), ConfigError> {
+        let b = self.torque_bound_n_m();
+        if torque_n_m.is_finite() && torque_n_m.abs() <= b {
+            return Ok(());
+        }
+        Err(ConfigError::out_of_range(
+            field,
+            format!("{torque_n_m:.4e}"),
+            &format!(
+                "finite N m of magnitude at most {b:.4e} ({MAX_TORQUE_FACTOR} x the nominal carrier torque input_power_w / carrier speed)"
+            ),
+        ))
     }
 
     /// Carrier speed in rad/s.
@@ -540,6 +568,9 @@ impl Validate for GearboxConfig {
             "N/m",
         )?;
         in_range("support_damping_s", self.support_damping_s, 0.0, 0.1, "s")?;
+        if let Some(z) = self.support_damping_ratio {
+            in_range("support_damping_ratio", z, 0.0, 10.0, "(dimensionless)")?;
+        }
         in_range_usize("te_sun_planet_m", self.te_sun_planet_m.len(), 0, 50)?;
         in_range_usize("te_ring_planet_m", self.te_ring_planet_m.len(), 0, 50)?;
         for (i, a) in self.te_sun_planet_m.iter().enumerate() {
@@ -669,6 +700,20 @@ impl Validate for GearboxConfig {
         // load-sharing window's "net positive load" test fail after the run
         in_range("input_power_w", self.input_power_w, 1e-3, 1e9, "W")?;
         positive("carrier_speed_rpm", self.carrier_speed_rpm, "rpm")?;
+        if let Some(t) = self.generator_torque_n_m {
+            // At the sun shaft: the carrier bound over the stage ratio 1 + z_r / z_s.
+            let ratio = 1.0 + self.ring_teeth as f64 / self.sun_teeth.max(1) as f64;
+            let b = self.torque_bound_n_m() / ratio;
+            if t.abs() > b {
+                return Err(ConfigError::out_of_range(
+                    "generator_torque_n_m",
+                    t,
+                    &format!(
+                        "magnitude at most {b:.4e} N m ({MAX_TORQUE_FACTOR} x the nominal torque at the sun shaft)"
+                    ),
+                ));
+            }
+        }
         Ok(())
     }
 }
@@ -686,6 +731,12 @@ fn per_planet(name: &str, v: &[f64], planets: usize) -> Result<(), ConfigError> 
     }
     Ok(())
 }
+
+/// The torque bound in multiples of the nominal carrier torque (docs/model.md, "Input bounds"):
+/// rare extreme events (a generator short circuit, an emergency stop) reach 3-8 x rated and the
+/// "beyond the paper" bins 3.6 x; at 100 x a linear tooth model has long lost meaning, and
+/// 1e33 N m (mesh forces of 1e32 N) is refused instead of printed.
+pub const MAX_TORQUE_FACTOR: f64 = 100.0;
 
 /// Time integrator of the gear stage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
