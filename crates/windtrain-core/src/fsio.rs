@@ -5,9 +5,15 @@
 //! failed write removes its temporary file, and a write removes the temporary files of the same
 //! target that a killed process left (its PID no longer exists), so a resumed run does not keep
 //! them.
+//!
+//! Reading goes through one door too: [`read_bytes`] and [`read_text`] refuse anything that is not
+//! a regular file (a FIFO would block `open` until a writer comes, a character device such as
+//! `/dev/zero` never ends, a folder is not a file) before opening it, and stop at a size bound;
+//! [`decode_text`] reads UTF-8 and falls back to Latin-1 for files written by Windows tools
+//! (OpenFAST decks, `DISCON.IN`, FAST v6 text outputs carry such bytes in comments and units).
 
 use std::fs::File;
-use std::io::{self, Write};
+use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
 /// The temporary name used while `path` is being written: `.NAME.partial-PID` in the same folder
@@ -103,9 +109,171 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     write_with(path, |w| w.write_all(bytes))
 }
 
+/// Largest text input read whole, bytes (1 GiB: a deck, a configuration or a text OpenFAST
+/// output is far smaller; a larger file is refused instead of exhausting memory).
+pub const MAX_TEXT_BYTES: u64 = 1 << 30;
+
+/// What kind of non-regular file `meta` describes, for a message (`a FIFO`, `a folder`, ...).
+fn kind_of(meta: &std::fs::Metadata) -> &'static str {
+    let t = meta.file_type();
+    if t.is_dir() {
+        return "a folder";
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if t.is_char_device() {
+            return "a character device";
+        }
+        if t.is_block_device() {
+            return "a block device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    "not a regular file"
+}
+
+/// The error for a path that is not a regular file: `is a FIFO (named pipe), not a regular file`.
+fn not_regular(meta: &std::fs::Metadata) -> io::Error {
+    io::Error::new(
+        io::ErrorKind::InvalidInput,
+        format!("is {}, not a regular file", kind_of(meta)),
+    )
+}
+
+/// Open `path` for reading only if it is a regular file (links followed): a FIFO, a device, a
+/// socket or a folder is refused before `open`, which on a FIFO would wait for a writer forever.
+/// The opened file is checked again, so a path swapped for a FIFO in between is refused too.
+pub fn open_regular(path: &Path) -> io::Result<File> {
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(not_regular(&meta));
+    }
+    let file = File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(not_regular(&meta));
+    }
+    Ok(file)
+}
+
+/// All bytes of the regular file `path`, refused beyond `max_bytes` (see [`open_regular`]).
+pub fn read_bytes(path: &Path, max_bytes: u64) -> io::Result<Vec<u8>> {
+    let file = open_regular(path)?;
+    let len = file.metadata()?.len();
+    if len > max_bytes {
+        return Err(too_large(len, max_bytes));
+    }
+    let mut bytes = Vec::new();
+    bytes.try_reserve_exact(len as usize).map_err(|_| {
+        io::Error::new(
+            io::ErrorKind::OutOfMemory,
+            format!("{len} bytes do not fit in memory"),
+        )
+    })?;
+    // The length can grow while reading (a file being written): stop one byte past the bound.
+    file.take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large(bytes.len() as u64, max_bytes));
+    }
+    Ok(bytes)
+}
+
+fn too_large(len: u64, max_bytes: u64) -> io::Error {
+    io::Error::new(
+        io::ErrorKind::InvalidData,
+        format!("is {len} bytes, more than the {max_bytes} bytes an input may have"),
+    )
+}
+
+/// Text of bytes: UTF-8 (a leading byte-order mark kept for the parsers that skip it), or, when
+/// the bytes are not valid UTF-8, Latin-1 (ISO 8859-1: every byte is the code point of its value,
+/// so `0xB7` is `·` and `0xB0` is `°`). Latin-1 is what Windows editors and FAST v6 wrote into
+/// comments and units; it cannot fail, and ASCII text reads the same either way.
+pub fn decode_text(bytes: Vec<u8>) -> String {
+    match String::from_utf8(bytes) {
+        Ok(s) => s,
+        Err(e) => e.into_bytes().iter().map(|&b| char::from(b)).collect(),
+    }
+}
+
+/// The text of the regular file `path` ([`read_bytes`] within [`MAX_TEXT_BYTES`], then
+/// [`decode_text`]).
+pub fn read_text(path: &Path) -> io::Result<String> {
+    read_bytes(path, MAX_TEXT_BYTES).map(decode_text)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A FIFO, a folder and a character device are refused at once, naming the kind (a FIFO
+    /// blocked every reader forever: reliability review, defect 11). The read runs on a thread
+    /// so a regression fails the test by timeout instead of hanging it.
+    #[cfg(unix)]
+    #[test]
+    fn a_fifo_a_folder_and_a_device_are_refused_without_blocking() {
+        let d = scratch("read-fifo");
+        let fifo = d.join("in.bts");
+        let _ = std::fs::remove_file(&fifo);
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        assert!(matches!(made, Ok(s) if s.success()), "mkfifo failed");
+        let (tx, rx) = std::sync::mpsc::channel();
+        let f2 = fifo.clone();
+        std::thread::spawn(move || {
+            let _ = tx.send(read_text(&f2).map_err(|e| e.to_string()));
+        });
+        let got = rx
+            .recv_timeout(std::time::Duration::from_secs(10))
+            .expect("reading a FIFO blocked");
+        let e = got.unwrap_err();
+        assert!(
+            e.contains("FIFO") && e.contains("not a regular file"),
+            "{e}"
+        );
+        let e = read_text(&d).unwrap_err().to_string();
+        assert!(e.contains("a folder"), "{e}");
+        let e = read_bytes(Path::new("/dev/zero"), 10)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("character device"), "{e}");
+        let _ = std::fs::remove_file(&fifo);
+    }
+
+    #[test]
+    fn a_file_beyond_the_bound_is_refused_and_one_within_it_read() {
+        let d = scratch("bound");
+        let p = d.join("big.txt");
+        std::fs::write(&p, b"0123456789").unwrap();
+        assert_eq!(read_bytes(&p, 10).unwrap(), b"0123456789");
+        let e = read_bytes(&p, 9).unwrap_err().to_string();
+        assert!(e.contains("10 bytes") && e.contains("9 bytes"), "{e}");
+        assert!(read_bytes(&d.join("missing"), 10).is_err());
+    }
+
+    /// The reliability review's byte strings (defect 19): a CP1252 `°` (0xB0) in a DISCON
+    /// comment, `é` (0xE9) in an ElastoDyn comment, and FAST v6's unit `(kN·m)` with 0xB7.
+    #[test]
+    fn latin1_bytes_decode_to_their_code_points_and_utf8_is_kept() {
+        assert_eq!(decode_text(b"! 12 \xb0C\n".to_vec()), "! 12 °C\n");
+        assert_eq!(
+            decode_text(b"12.1 RotSpeed - Initial or fixed rotor speed \xe9".to_vec()),
+            "12.1 RotSpeed - Initial or fixed rotor speed é"
+        );
+        assert_eq!(decode_text(b"(kN\xb7m)".to_vec()), "(kN·m)");
+        assert_eq!(decode_text("(kN·m) °".as_bytes().to_vec()), "(kN·m) °");
+        assert_eq!(decode_text(b"plain".to_vec()), "plain");
+        let d = scratch("latin1");
+        let p = d.join("DISCON.IN");
+        std::fs::write(&p, b"2 ! VS_ControlMode \xb0\n").unwrap();
+        assert_eq!(read_text(&p).unwrap(), "2 ! VS_ControlMode °\n");
+    }
 
     /// A FIFO stays a FIFO and gets the bytes (renaming over it would replace it with a regular
     /// file; the reliability probes found `--out /dev/full` replacing the device).

@@ -8,7 +8,8 @@
 //!   whoever shows progress (the CLI's bar, the Python module's tqdm, Ctrl-C handlers).
 //! - [`threads`]: running a computation on a rayon pool of a chosen size, and the one bound on a
 //!   thread count that the command line and the Python module share.
-//! - [`fsio`]: whole files only (temporary name, then rename).
+//! - [`fsio`]: whole files only (temporary name, then rename), and one reader of input files
+//!   (regular files only, bounded, UTF-8 or Latin-1 text).
 //! - [`inflow`]: the [`Inflow`] contract between a wind field and the rotor (velocity at a point
 //!   and time), so that the wind and aerodynamics stages are siblings that the study wires.
 //! - [`error_kind`]: [`ErrorKind`], the classification of every stage error that the front ends
