@@ -39,6 +39,15 @@ impl Discon {
                     "entry without a name after `!`",
                 ));
             };
+            // ROSCO reads the file line by line, so a repeated name is a mistake (an edited copy
+            // left behind); taking either copy silently would run another controller.
+            if let Some((first, _)) = entries.get(name) {
+                return Err(AeroError::parse(
+                    file,
+                    i + 1,
+                    format!("entry `{name}` given twice: on line {first} and on line {}", i + 1),
+                ));
+            }
             entries.insert(name.to_string(), (i + 1, value.trim().to_string()));
         }
         if entries.is_empty() {
@@ -50,9 +59,9 @@ impl Discon {
         })
     }
 
-    /// Read and parse a file from disk.
+    /// Read and parse a file from disk (a regular file only; UTF-8 or Latin-1 text).
     pub fn read(path: &Path) -> Result<Discon, AeroError> {
-        let text = std::fs::read_to_string(path).map_err(|e| AeroError::Io {
+        let text = windtrain_core::fsio::read_text(path).map_err(|e| AeroError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;
@@ -161,6 +170,13 @@ mod tests {
         assert!(e.contains("f:2") && e.contains("VS_ControlMode"), "{e}");
         let e = d.number("VS_RtPwr").unwrap_err().to_string();
         assert!(e.contains("f:3") && e.contains("abc"), "{e}");
+        let e = Discon::parse("1 ! VS_RtPwr\n! c\n2 ! VS_RtPwr - copy\n", "dup.IN")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("dup.IN:3:") && e.contains("line 1") && e.contains("line 3"),
+            "{e}"
+        );
         assert!(
             d.number("PC_RefSpd")
                 .unwrap_err()

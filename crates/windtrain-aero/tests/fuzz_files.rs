@@ -381,28 +381,66 @@ fn fuzz_discon() {
         "! PC_GS_angles",
         "! PC_GS_KP",
         "! VS_Rgn2K",
+        // the pairs the controller holds values between (reliability review, defect 1)
+        "! VS_MinOMSpd",
+        "! VS_RefSpd",
+        "! VS_MinTq",
+        "! VS_MaxTq",
+        "! PC_MaxPit",
+        "! PS_BldPitchMin",
+        "! VS_RtPwr",
         "!",
         "1",
         "2",
+        "1e6",
     ];
     mutate::fuzz(
         "discon",
         1000,
         |rng| mutate::mutate_any(rng, &seeds, &words),
         |input| {
-            let text = String::from_utf8_lossy(input);
+            let text = windtrain_core::fsio::decode_text(input.to_vec());
             let d = match Discon::parse(&text, name) {
                 Ok(d) => d,
                 Err(e @ AeroError::Parse { .. }) => return named(&e, name),
                 Err(e) => return Err(format!("untyped error: {e:?}")),
             };
             match RoscoParams::from_discon(&d) {
-                Ok(p) => finite("ROSCO parameters", &p).map(|_| true),
+                Ok(p) => {
+                    finite("ROSCO parameters", &p)?;
+                    controller_steps(&p).map(|_| true)
+                }
                 Err(e @ AeroError::Parse { .. }) => named(&e, name),
                 Err(e) => Err(format!("untyped error: {e:?}")),
             }
         },
     );
+}
+
+/// A controller built from parameters that validated is stepped over generator speeds from 0
+/// to 3 x rated and winds from 0 to 30 m/s: it must not panic (an inconsistent pair of limits
+/// panicked in `f64::clamp`, reliability review defect 1), and its commands stay finite and in
+/// the hardware limits `PC_MinPit .. PC_MaxPit`, torque at most `max(VS_MaxTq, VS_MinTq)`.
+fn controller_steps(p: &RoscoParams) -> Result<(), String> {
+    use windtrain_aero::control::RoscoController;
+    let hi_tq = p.vs_max_tq_n_m.max(p.vs_min_tq_n_m);
+    for k in 0..=3 {
+        let speed = p.vs_ref_spd_rad_s * k as f64;
+        for wind in [0.0, 8.0, 15.0, 30.0] {
+            let mut c = RoscoController::new(p.clone(), speed, p.pc_min_pit_rad, 0.0, wind);
+            for j in 0..40 {
+                let w = speed * (1.0 + 0.3 * (j as f64 * 0.2).sin());
+                let (tq, pit) = c.step(w, wind, 0.0125);
+                if !(tq.is_finite() && pit.is_finite()) {
+                    return Err(format!("controller gave torque {tq}, pitch {pit}"));
+                }
+                if pit < p.pc_min_pit_rad || pit > p.pc_max_pit_rad || tq > hi_tq * (1.0 + 1e-12) {
+                    return Err(format!("controller left its limits: torque {tq}, pitch {pit}"));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Inputs the fuzzer found (before the parsers' fixes): accepted with non-finite numbers, or

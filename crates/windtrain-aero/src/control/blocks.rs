@@ -57,15 +57,33 @@ impl Pi {
     /// Advance with error `e`, gains `kp`, `ki`, limits `[lo, hi]`, step `dt_s`.
     #[inline]
     pub fn step(&mut self, e: f64, kp: f64, ki: f64, lo: f64, hi: f64, dt_s: f64) -> f64 {
-        self.integral = (self.integral + dt_s * ki * e).clamp(lo, hi);
-        (kp * e + self.integral).clamp(lo, hi)
+        self.integral = bound(self.integral + dt_s * ki * e, lo, hi);
+        bound(kp * e + self.integral, lo, hi)
     }
+}
+
+/// `x` held in `[lo, hi]`: the same value as `f64::clamp` whenever `lo <= hi`, but it never
+/// panics (`f64::clamp` does when `lo > hi` or a bound is NaN; then this gives `hi`, or `x` for a
+/// NaN bound). The controller's bounds come from a `DISCON.IN` that is checked as a whole
+/// (`RoscoParams::check`) and from the run's state; an input the checks miss must not abort
+/// the process (reliability review, defect 1: `VS_MinOMSpd` above `VS_RefSpd` panicked here).
+#[inline]
+#[allow(clippy::manual_clamp)] // f64::clamp is exactly what must not be called
+pub fn bound(x: f64, lo: f64, hi: f64) -> f64 {
+    let mut y = x;
+    if y < lo {
+        y = lo;
+    }
+    if y > hi {
+        y = hi;
+    }
+    y
 }
 
 /// Limit the change from `last` to `target` to `[min_rate, max_rate] dt`.
 #[inline]
 pub fn rate_limit(target: f64, last: f64, min_rate: f64, max_rate: f64, dt_s: f64) -> f64 {
-    target.clamp(last + min_rate * dt_s, last + max_rate * dt_s)
+    bound(target, last + min_rate * dt_s, last + max_rate * dt_s)
 }
 
 /// Linear interpolation in the table `(xs, ys)` (xs increasing), end values held.
@@ -123,5 +141,22 @@ mod tests {
         assert_eq!(interp(&[0.0, 1.0], &[0.0, 10.0], 5.0), 10.0);
         assert_eq!(rate_limit(5.0, 1.0, -1.0, 2.0, 0.5), 2.0);
         assert_eq!(rate_limit(-5.0, 1.0, -1.0, 2.0, 0.5), 0.5);
+    }
+
+    /// `bound` is `f64::clamp` wherever that is defined (bit for bit, so results do not move),
+    /// and total where `clamp` panics.
+    #[test]
+    fn bound_equals_clamp_and_never_panics() {
+        let xs = [-1e300, -2.0, -0.0, 0.0, 0.5, 1.0, 3.0, f64::INFINITY, f64::NAN];
+        for &x in &xs {
+            for (lo, hi) in [(-1.0, 1.0), (0.0, 0.0), (-f64::INFINITY, 2.0)] {
+                let (a, b) = (bound(x, lo, hi), x.clamp(lo, hi));
+                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "{x}");
+            }
+            assert_eq!(bound(x, 2.0, 1.0).is_nan(), x.is_nan());
+            let _ = bound(x, f64::NAN, 1.0);
+            let _ = bound(x, 0.0, f64::NAN);
+        }
+        assert_eq!(bound(0.0, 2.0, 1.0), 1.0);
     }
 }

@@ -26,7 +26,7 @@
 //! Every other mode switch must be 0 (off), or the file is rejected naming the entry.
 
 use crate::AeroError;
-use crate::control::blocks::{LowPass, Pi, interp, rate_limit};
+use crate::control::blocks::{LowPass, Pi, bound, interp, rate_limit};
 use crate::discon::Discon;
 
 /// Mode switches that must be 0 (features windtrain does not model).
@@ -282,6 +282,7 @@ impl RoscoParams {
                 ),
             ));
         }
+        self.check_pairs(d)?;
         for (name, xs) in [
             ("PC_GS_angles", &self.pc_gs_angles_rad),
             ("PS_WindSpeeds", &self.ps_wind_speeds_m_s),
@@ -295,6 +296,104 @@ impl RoscoParams {
             }
         }
         Ok(())
+    }
+}
+
+/// `lo` (entry `lo_name`) must not exceed `hi` (entry `hi_name`): the controller holds a value
+/// between the two. The error names the file, both entries, their values and lines.
+fn ordered(
+    d: &Discon,
+    (lo_name, lo): (&str, f64),
+    (hi_name, hi): (&str, f64),
+    unit: &str,
+) -> Result<(), AeroError> {
+    if lo <= hi {
+        return Ok(());
+    }
+    let (ll, hl) = (d.line(lo_name), d.line(hi_name));
+    Err(AeroError::parse(
+        &d.file,
+        ll,
+        format!(
+            "{lo_name} = {lo} {unit} (line {ll}) exceeds {hi_name} = {hi} {unit} (line {hl}): \
+             the controller holds a value between them, so {lo_name} must not exceed {hi_name}"
+        ),
+    ))
+}
+
+impl RoscoParams {
+    /// The entries the controller uses as the two ends of one limit, checked together: every
+    /// `bound` (clamp) and PI limit of [`RoscoController::step`] gets `lo <= hi` from a file that
+    /// passes (reliability review, defect 1: each was valid alone, the pair panicked).
+    fn check_pairs(&self, d: &Discon) -> Result<(), AeroError> {
+        let nonneg = [
+            ("VS_MinOMSpd", self.vs_min_om_spd_rad_s),
+            ("VS_Rgn2K", self.vs_rgn2k),
+        ];
+        for (name, v) in nonneg {
+            if v < 0.0 {
+                return Err(AeroError::parse(
+                    &d.file,
+                    d.line(name),
+                    format!("{name} = {v} must not be negative"),
+                ));
+            }
+        }
+        let max_pit = ("PC_MaxPit", self.pc_max_pit_rad);
+        // pitch PI: between the minimum pitch (PC_FinePit, or the PS_BldPitchMin table above it)
+        // and PC_MaxPit
+        ordered(d, ("PC_FinePit", self.pc_fine_pit_rad), max_pit, "rad")?;
+        if self.ps_mode {
+            for &b in &self.ps_bld_pitch_min_rad {
+                ordered(d, ("PS_BldPitchMin", b), max_pit, "rad")?;
+            }
+        }
+        // speed reference: between VS_MinOMSpd and VS_RefSpd
+        ordered(
+            d,
+            ("VS_MinOMSpd", self.vs_min_om_spd_rad_s),
+            ("VS_RefSpd", self.vs_ref_spd_rad_s),
+            "rad/s",
+        )?;
+        // torque: between VS_MinTq and VS_MaxTq (and VS_RtTq for constant torque)
+        let min_tq = ("VS_MinTq", self.vs_min_tq_n_m);
+        ordered(d, min_tq, ("VS_MaxTq", self.vs_max_tq_n_m), "N m")?;
+        if !self.vs_const_power {
+            ordered(d, min_tq, ("VS_RtTq", self.vs_rt_tq_n_m), "N m")?;
+        }
+        if self.vs_control_mode == 1 {
+            // region 1.5 PI: VS_MinTq .. VS_Rgn2K VS_MinOMSpd^2; region 2.5 PI: VS_Rgn2K
+            // VS_RefSpd^2 .. VS_ArSatTq
+            let min_om_tq = self.vs_rgn2k * self.vs_min_om_spd_rad_s.powi(2);
+            let max_om_tq = self.vs_rgn2k * self.vs_ref_spd_rad_s.powi(2);
+            if self.vs_min_tq_n_m > min_om_tq {
+                return Err(self.derived_err(d, "VS_MinTq", "VS_MinOMSpd", min_om_tq));
+            }
+            if max_om_tq > self.vs_ar_sat_tq_n_m {
+                return Err(self.derived_err(d, "VS_ArSatTq", "VS_RefSpd", max_om_tq));
+            }
+        }
+        Ok(())
+    }
+
+    /// The mode-1 PI limits built from `VS_Rgn2K x speed^2`: `fixed` must sit on the right side
+    /// of `VS_Rgn2K x <speed>^2` = `tq` N m.
+    fn derived_err(&self, d: &Discon, fixed: &str, speed: &str, tq: f64) -> AeroError {
+        let (fl, sl, kl) = (d.line(fixed), d.line(speed), d.line("VS_Rgn2K"));
+        let (rel, v) = if fixed == "VS_MinTq" {
+            ("exceeds", self.vs_min_tq_n_m)
+        } else {
+            ("is below", self.vs_ar_sat_tq_n_m)
+        };
+        AeroError::parse(
+            &d.file,
+            fl,
+            format!(
+                "{fixed} = {v} N m (line {fl}) {rel} VS_Rgn2K x {speed}^2 = {tq} N m (VS_Rgn2K \
+                 line {kl}, {speed} line {sl}): VS_ControlMode = 1 holds its torque PI between \
+                 the two"
+            ),
+        )
     }
 }
 
@@ -374,20 +473,24 @@ impl RoscoController {
             let kp = interp(&p.pc_gs_angles_rad, &p.pc_gs_kp_s, self.pitch_cmd_rad);
             let ki = interp(&p.pc_gs_angles_rad, &p.pc_gs_ki, self.pitch_cmd_rad);
             let e = pc_ref - w_f;
-            self.pitch_pi
-                .step(e, kp, ki, min_pit, p.pc_max_pit_rad, dt_s)
-                .clamp(min_pit, p.pc_max_pit_rad)
+            let pi = self
+                .pitch_pi
+                .step(e, kp, ki, min_pit, p.pc_max_pit_rad, dt_s);
+            bound(pi, min_pit, p.pc_max_pit_rad)
         } else {
             p.pc_fine_pit_rad
         };
-        let pitch = rate_limit(
-            pitch,
-            self.pitch_cmd_rad,
-            p.pc_min_rat_rad_s,
-            p.pc_max_rat_rad_s,
-            dt_s,
-        )
-        .clamp(p.pc_min_pit_rad, p.pc_max_pit_rad);
+        let pitch = bound(
+            rate_limit(
+                pitch,
+                self.pitch_cmd_rad,
+                p.pc_min_rat_rad_s,
+                p.pc_max_rat_rad_s,
+                dt_s,
+            ),
+            p.pc_min_pit_rad,
+            p.pc_max_pit_rad,
+        );
         // ---- torque ----
         let const_pwr_tq = p.vs_rt_pwr_w / p.vs_gen_eff / w_f;
         let max_tq = if p.vs_const_power {
@@ -402,19 +505,18 @@ impl RoscoController {
         };
         // reference held between VS_MinOMSpd and VS_RefSpd (ROSCO 2.4-2.8; see module doc), then
         // lowered by the setpoint smoother above rated
-        let vs_ref = (self
-            .vs_ref_filter
-            .step(vs_ref_raw, dt_s)
-            .clamp(p.vs_min_om_spd_rad_s, p.vs_ref_spd_rad_s)
-            - ss.max(0.0))
-        .max(p.vs_min_om_spd_rad_s);
+        let vs_ref_f = self.vs_ref_filter.step(vs_ref_raw, dt_s);
+        let vs_ref = (bound(vs_ref_f, p.vs_min_om_spd_rad_s, p.vs_ref_spd_rad_s) - ss.max(0.0))
+            .max(p.vs_min_om_spd_rad_s);
         let torque = if p.vs_control_mode == 2 {
+            // the constant-power torque falls with speed and can drop below VS_MinTq far above
+            // rated: the PI's upper limit never goes below its lower one (as the final limit)
             self.torque_pi.step(
                 vs_ref - w_f,
                 p.vs_kp,
                 p.vs_ki,
                 p.vs_min_tq_n_m,
-                max_tq,
+                max_tq.max(p.vs_min_tq_n_m),
                 dt_s,
             )
         } else {
@@ -450,7 +552,8 @@ impl RoscoController {
                 br
             }
         };
-        let torque = torque.clamp(
+        let torque = bound(
+            torque,
             p.vs_min_tq_n_m,
             p.vs_max_tq_n_m.min(max_tq.max(p.vs_min_tq_n_m)),
         );

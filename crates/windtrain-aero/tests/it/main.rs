@@ -5,6 +5,7 @@
 
 mod bad_input;
 mod cancel_stride;
+mod discon_whole;
 mod ccblade_nrel5mw;
 mod control;
 mod drivetrain;
