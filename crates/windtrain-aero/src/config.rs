@@ -134,7 +134,7 @@ impl Validate for TurbineConfig {
             ));
         }
         if let Some(rpm) = self.rotor_speed_rpm {
-            in_range("rotor_speed_rpm", rpm, 1e-3, 100.0, "rpm")?;
+            crate::turbine::check_rotor_speed_rpm("rotor_speed_rpm", rpm)?;
         }
         in_range("pitch_deg", self.pitch_deg, -30.0, 90.0, "deg")?;
         in_range("rho_kg_m3", self.rho_kg_m3, 0.5, 2.0, "kg/m^3")?;

@@ -45,7 +45,10 @@ impl Discon {
                 return Err(AeroError::parse(
                     file,
                     i + 1,
-                    format!("entry `{name}` given twice: on line {first} and on line {}", i + 1),
+                    format!(
+                        "entry `{name}` given twice: on line {first} and on line {}",
+                        i + 1
+                    ),
                 ));
             }
             entries.insert(name.to_string(), (i + 1, value.trim().to_string()));

@@ -22,7 +22,7 @@ const TIP_NODE_TOL_M: f64 = 1e-3;
 type Reader<'a> = &'a dyn Fn(&Path) -> Result<String, AeroError>;
 
 fn read_disk(path: &Path) -> Result<String, AeroError> {
-    std::fs::read_to_string(path).map_err(|e| AeroError::Io {
+    windtrain_core::fsio::read_text(path).map_err(|e| AeroError::Io {
         path: path.display().to_string(),
         message: e.to_string(),
     })
@@ -173,6 +173,15 @@ pub fn parse_aerodyn_blade(text: &str, file: &str) -> Result<Vec<BladeNode>, Aer
     let n: usize = unquote(v)
         .parse()
         .map_err(|_| AeroError::parse(file, nl, format!("NumBlNds = `{v}` is not a count")))?;
+    // One node spans nothing (review defect 18: `NumBlNds = 1` was reported against the `.fst`
+    // as "blade: no blade elements"); AeroDyn needs a root and a tip node too.
+    if n < 2 {
+        return Err(AeroError::parse(
+            file,
+            nl,
+            format!("NumBlNds = {n}: a blade needs at least 2 nodes (root and tip)"),
+        ));
+    }
     let lines: Vec<&str> = text.lines().collect();
     let mut i = nl + 2; // skip the names and units rows
     // The count is untrusted: reserve no more rows than the file has lines.
@@ -418,6 +427,13 @@ fn load_fst_with(path: &Path, read: Reader) -> Result<Turbine, AeroError> {
             format!("RotSpeed = {rpm} rpm: must be finite and >= 0 (0 takes 12.1 rpm)"),
         ));
     }
+    // the bound of `--rpm` (review defect 6: 1e6 rpm ran), named in the ElastoDyn file
+    if rpm > 0.0
+        && let Err(e) = crate::turbine::check_rotor_speed_rpm("RotSpeed", rpm)
+    {
+        let line = find_key(&ed_text, "RotSpeed").map_or(0, |(l, _)| l);
+        return Err(AeroError::parse(&ed_file, line, e.to_string()));
+    }
     let pitch = g("BlPitch(1)")?;
     let (rho, switches, polars, nodes) = load_aerodyn15(&rel(path, ad), read)?;
     let blade = blade_from_nodes(&nodes, polars, hub, tip).map_err(in_file(&file))?;
@@ -520,6 +536,13 @@ pub fn load_turbine_toml(path: &Path) -> Result<Turbine, AeroError> {
             .unwrap_or(0);
         AeroError::parse(&file, line, e.message().to_string())
     })?;
+    if let Err(e) = crate::turbine::check_rotor_speed_rpm("rotor_speed_rpm", tf.rotor_speed_rpm) {
+        let line = text
+            .lines()
+            .position(|l| l.trim_start().starts_with("rotor_speed_rpm"))
+            .map_or(0, |i| i + 1);
+        return Err(AeroError::parse(&file, line, e.to_string()));
+    }
     let mut polars = Vec::with_capacity(tf.polar_files.len());
     for pf in &tf.polar_files {
         let p = rel(path, pf);

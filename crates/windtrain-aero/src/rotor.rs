@@ -242,7 +242,7 @@ impl OperatingPoint {
             (None, Some(x)) => {
                 check_tsr("tsr", x)?;
                 let rpm = turbine.rpm_for_tsr(x, wind_speed_m_s);
-                if !(1e-3..=100.0).contains(&rpm) {
+                if crate::turbine::check_rotor_speed_rpm("rotor_speed_rpm", rpm).is_err() {
                     return Err(ConfigError::inconsistent(
                         &["tsr", "wind_speed_m_s"],
                         format!(
@@ -254,7 +254,7 @@ impl OperatingPoint {
                 rpm
             }
             (Some(r), None) => {
-                in_range("rotor_speed_rpm", r, 1e-3, 100.0, "rpm")?;
+                crate::turbine::check_rotor_speed_rpm("rotor_speed_rpm", r)?;
                 r
             }
             (None, None) => turbine.rotor_speed_rpm,

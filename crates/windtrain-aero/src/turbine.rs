@@ -173,6 +173,19 @@ impl Drivetrain {
     }
 }
 
+/// Slowest rotor speed a run may use, rpm.
+pub const MIN_ROTOR_SPEED_RPM: f64 = 1e-3;
+/// Fastest rotor speed a run may use, rpm (a multi-megawatt rotor turns at 5..20 rpm, a small
+/// one near 60; beyond 100 rpm the BEM gives absurd loads, e.g. Cp -4e13 at 1e6 rpm).
+pub const MAX_ROTOR_SPEED_RPM: f64 = 100.0;
+
+/// The one bound on a rotor speed, whatever the entry point (`--rpm`, `turbine.rotor_speed_rpm`,
+/// a turbine TOML's `rotor_speed_rpm`, an ElastoDyn `RotSpeed`, the controller's initial speed):
+/// [`MIN_ROTOR_SPEED_RPM`, `MAX_ROTOR_SPEED_RPM`] rpm. The error names `field`.
+pub fn check_rotor_speed_rpm(field: &str, rpm: f64) -> Result<(), ConfigError> {
+    in_range(field, rpm, MIN_ROTOR_SPEED_RPM, MAX_ROTOR_SPEED_RPM, "rpm")
+}
+
 /// Largest tip radius a turbine may have, m (today's largest rotors are near 150 m).
 pub const MAX_TIP_RADIUS_M: f64 = 500.0;
 /// Largest fluid density a turbine may have, kg/m^3 (sea water, for a tidal rotor, is 1025).
@@ -233,12 +246,10 @@ impl Turbine {
                 self.rho_kg_m3
             ));
         }
-        if !(self.rotor_speed_rpm.is_finite() && self.rotor_speed_rpm > 0.0) {
-            return t(format!(
-                "rotor_speed_rpm = {} must be positive",
-                self.rotor_speed_rpm
-            ));
-        }
+        // The same bound as `--rpm` (a deck's 1e6 rpm ran with Cp -4.3e13: review defect 6);
+        // a turbine error, so a file's loader names the file in front of it.
+        check_rotor_speed_rpm("rotor_speed_rpm", self.rotor_speed_rpm)
+            .map_err(|e| AeroError::Turbine(e.to_string()))?;
         check_pitch(self.pitch_rad)?;
         if let Some(d) = &self.drivetrain {
             d.validate()?;

@@ -435,7 +435,9 @@ fn controller_steps(p: &RoscoParams) -> Result<(), String> {
                     return Err(format!("controller gave torque {tq}, pitch {pit}"));
                 }
                 if pit < p.pc_min_pit_rad || pit > p.pc_max_pit_rad || tq > hi_tq * (1.0 + 1e-12) {
-                    return Err(format!("controller left its limits: torque {tq}, pitch {pit}"));
+                    return Err(format!(
+                        "controller left its limits: torque {tq}, pitch {pit}"
+                    ));
                 }
             }
         }

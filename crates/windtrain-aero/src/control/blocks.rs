@@ -147,11 +147,24 @@ mod tests {
     /// and total where `clamp` panics.
     #[test]
     fn bound_equals_clamp_and_never_panics() {
-        let xs = [-1e300, -2.0, -0.0, 0.0, 0.5, 1.0, 3.0, f64::INFINITY, f64::NAN];
+        let xs = [
+            -1e300,
+            -2.0,
+            -0.0,
+            0.0,
+            0.5,
+            1.0,
+            3.0,
+            f64::INFINITY,
+            f64::NAN,
+        ];
         for &x in &xs {
             for (lo, hi) in [(-1.0, 1.0), (0.0, 0.0), (-f64::INFINITY, 2.0)] {
                 let (a, b) = (bound(x, lo, hi), x.clamp(lo, hi));
-                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "{x}");
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "{x}"
+                );
             }
             assert_eq!(bound(x, 2.0, 1.0).is_nan(), x.is_nan());
             let _ = bound(x, f64::NAN, 1.0);

@@ -74,7 +74,7 @@ impl Validate for ControlConfig {
 
     fn validate(&self) -> Result<(), ConfigError> {
         if let Some(w) = self.initial_rotor_speed_rpm {
-            in_range("control.initial_rotor_speed_rpm", w, 1e-3, 100.0, "rpm")?;
+            crate::turbine::check_rotor_speed_rpm("control.initial_rotor_speed_rpm", w)?;
         }
         if let Some(b) = self.initial_pitch_deg {
             in_range("control.initial_pitch_deg", b, -30.0, 90.0, "deg")?;

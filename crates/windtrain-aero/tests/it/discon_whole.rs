@@ -13,7 +13,9 @@ fn set(text: &str, name: &str, value: &str) -> String {
     let out: String = text
         .lines()
         .map(|l| {
-            let key = l.split_once('!').and_then(|(_, r)| r.split_whitespace().next());
+            let key = l
+                .split_once('!')
+                .and_then(|(_, r)| r.split_whitespace().next());
             if key == Some(name) && !l.trim_start().starts_with('!') {
                 found = true;
                 let rest = &l[l.find('!').unwrap()..];
@@ -143,10 +145,18 @@ fn the_controller_never_panics_on_boundary_files() {
         vec![],
         vec![("VS_MinOMSpd", "122.90967")],
         vec![("VS_MinTq", "4.74029e+04")],
-        vec![("VS_MinTq", "4.74029e+04"), ("VS_ConstPower", "0"), ("VS_RtTq", "4.74029e+04")],
+        vec![
+            ("VS_MinTq", "4.74029e+04"),
+            ("VS_ConstPower", "0"),
+            ("VS_RtTq", "4.74029e+04"),
+        ],
         vec![("PS_BldPitchMin", &all_max)],
         vec![("PC_FinePit", max_pit), ("PS_Mode", "0")],
-        vec![("PC_MinPit", "0.0"), ("PC_FinePit", "0.0"), ("VS_MinTq", "2000")],
+        vec![
+            ("PC_MinPit", "0.0"),
+            ("PC_FinePit", "0.0"),
+            ("VS_MinTq", "2000"),
+        ],
         vec![
             ("VS_ControlMode", "1"),
             ("VS_MinTq", "2773.29"),
@@ -154,7 +164,11 @@ fn the_controller_never_panics_on_boundary_files() {
             ("VS_Rgn2K", "2.31055"),
         ],
         vec![("VS_ControlMode", "1"), ("VS_ArSatTq", "34904.99")],
-        vec![("VS_ControlMode", "1"), ("VS_MinOMSpd", "0"), ("VS_MinTq", "0")],
+        vec![
+            ("VS_ControlMode", "1"),
+            ("VS_MinOMSpd", "0"),
+            ("VS_MinTq", "0"),
+        ],
         vec![("SS_Mode", "0"), ("PC_ControlMode", "0")],
     ];
     let mut stepped = 0;

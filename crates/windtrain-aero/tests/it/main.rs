@@ -5,13 +5,14 @@
 
 mod bad_input;
 mod cancel_stride;
-mod discon_whole;
 mod ccblade_nrel5mw;
 mod control;
+mod discon_whole;
 mod drivetrain;
 mod files;
 mod fingerprint;
 mod hostile_files;
+mod input_files;
 mod no_alloc;
 mod physics;
 mod root_moments;
