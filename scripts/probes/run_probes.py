@@ -180,6 +180,80 @@ def make_fixtures(work: Path, binary: str) -> None:
         '[turbine]\nkind = "tt/ok.toml"\n[simulation]\nduration_s = 3.0\ntransient_s = 1.0\n'
         '[wind]\ngrid_ny = 8\ngrid_nz = 8\n')
     (work / "elsewhere").mkdir()
+    make_input_fixtures(work)
+
+
+def discon_set(text: str, key: str, value: str) -> str:
+    """Replace the value of DISCON.IN entry `key` (ROSCO's 'value ! Key - comment')."""
+    out = []
+    for line in text.splitlines():
+        head, bang, rest = line.partition("!")
+        if bang and head.strip() and rest.split()[:1] == [key]:
+            line = f"{value}   !{rest}"
+        out.append(line)
+    return "\n".join(out) + "\n"
+
+
+def make_input_fixtures(work: Path) -> None:
+    """Fixtures of the second reliability review's input-file rows (issue 21): DISCON.IN files
+    valid entry by entry but inconsistent, duplicated or with a Latin-1 comment; a deck and a
+    turbine TOML at 1e6 rpm; FIFOs as inputs; Latin-1 bytes in a deck and a FAST v6 text
+    output; OpenFAST outputs whose time does not advance; a one-node blade; a cut calibration
+    spec."""
+    src = (ROOT / "data" / "turbines" / "nrel5mw" / "DISCON.IN").read_text()
+    all_two = " ".join(["2.0"] * 60)
+    for name, edits in [
+        ("minom", [("VS_MinOMSpd", "123.0")]),
+        ("mintq", [("VS_MinTq", "1.0e6")]),
+        ("psmin", [("PS_BldPitchMin", all_two)]),
+    ]:
+        t = src
+        for k, v in edits:
+            t = discon_set(t, k, v)
+        (work / f"dc_{name}.IN").write_text(t)
+    dup = []
+    for line in src.splitlines():
+        dup.append(line)
+        if "! VS_RtPwr" in line:
+            dup.append("2.50000e+06         ! VS_RtPwr - a second copy")
+    (work / "dc_dup.IN").write_text("\n".join(dup) + "\n")
+    (work / "dc_latin1.IN").write_bytes(src.encode() + b"! 12 \xb0C\n")
+    os.mkfifo(work / "dc_fifo.IN")
+    for name in ("minom", "mintq", "psmin", "dup", "latin1", "fifo"):
+        (work / f"s_dc_{name}.toml").write_text(
+            '[turbine]\nkind = "nrel5mw"\n[wind]\ngrid_ny = 8\ngrid_nz = 8\n'
+            'grid_width_m = 140.0\ngrid_height_m = 140.0\nmean_speed_m_s = 13.0\n'
+            f'[aero.control]\nmode = "variable-speed"\ndiscon = "dc_{name}.IN"\n'
+            '[simulation]\nduration_s = 4.0\ntransient_s = 1.0\n')
+    ed = "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
+    deck_copy(work, "d_rot1e6", ed, set_value("RotSpeed", "1e6"))
+    deck_copy(work, "d_bl1node", "NRELOffshrBsline5MW_AeroDyn_blade.dat", set_value("NumBlNds", "1"))
+    deck_copy(work, "d_latin1", "NREL-5MW.fst", lambda t: t)
+    p = work / "d_latin1" / ed
+    p.write_bytes(b"! Initial or fixed rotor speed \xe9\n" + p.read_bytes())
+    deck_copy(work, "d_affifo", "NREL-5MW.fst", lambda t: t)
+    (work / "d_affifo" / "Airfoils" / "DU40_A17.dat").unlink()
+    os.mkfifo(work / "d_affifo" / "Airfoils" / "DU40_A17.dat")
+    tt = work / "sub" / "tt"
+    (tt / "rpm1e6.toml").write_text(
+        (tt / "ok.toml").read_text().replace("rotor_speed_rpm = 11.0", "rotor_speed_rpm = 1e6"))
+    for n in ("fifo.bts", "fifo.toml", "fifo.csv", "fifo.outb", "fifo.out"):
+        os.mkfifo(work / n)
+    (work / "cf_fifo.toml").write_text('base = "fifo.toml"\n')
+    rows = "".join(f"{0.05 * k:.2f}\t12.1\t1300.0\n" for k in range(25))
+    (work / "fast6.out").write_bytes(
+        b"FAST v6.10a\n\nTime\tRotSpeed\tRotTorq\n(s)\t(rpm)\t(kN\xb7m)\n" + rows.encode())
+    head = "Time\tRotSpeed\tRotTorq\n(s)\t(rpm)\t(kN-m)\n"
+    (work / "ot_back.out").write_text(head + "0.0\t12.1\t1300\n0.5\t12.1\t1300\n0.4\t12.1\t1300\n")
+    (work / "ot_dup.out").write_text(head + "0.0\t12.1\t1300\n0.0\t12.1\t1300\n")
+    (work / "ot_hdr.out").write_text(head)
+    ramp = (ROOT / "crates" / "windtrain-study" / "tests" / "data" / "ramp.outb").read_bytes()
+    for name, incr in (("incr0", 0.0), ("incrneg", -0.025)):
+        b = bytearray(ramp)
+        struct.pack_into("<d", b, 18, incr)  # FileID 2: TimeIncr f64 at byte 18
+        (work / f"ob_{name}.outb").write_bytes(bytes(b))
+    spec = (ROOT / "data" / "scenarios" / "paper-calibration.toml").read_bytes()
+    (work / "spec_t30.toml").write_bytes(spec[: len(spec) * 30 // 100])
 
 
 # ---------------------------------------------------------------------------------------------

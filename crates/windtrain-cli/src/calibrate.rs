@@ -182,6 +182,11 @@ pub fn run(a: Args) -> CliResult {
         spec.superpose = false;
     }
     windtrain_core::Validate::validate(&spec)?;
+    let source = a.spec.as_ref().map_or_else(
+        || "the command line".to_string(),
+        |p| p.display().to_string(),
+    );
+    windtrain_study::calibrate::check_spec_lists(&spec, &source)?;
     let c = a
         .common
         .run_with_progress("calibrate", |p| calibrate(&base, &spec, p))?;

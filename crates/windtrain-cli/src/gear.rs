@@ -304,7 +304,7 @@ fn openfast_torque(path: &Path) -> Result<TorqueSeries, CliError> {
 
 /// Read a two-column CSV (time s, torque N m); a non-numeric first line is a header.
 fn read_torque_csv(path: &Path) -> Result<TorqueSeries, CliError> {
-    let text = std::fs::read_to_string(path)
+    let text = windtrain_core::fsio::read_text(path)
         .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
     parse_torque_csv(&text, &path.display().to_string())
 }

@@ -162,7 +162,7 @@ pub fn run(mut a: RunArgs) -> CliResult {
         files.push(p);
         // List the .bts in summary.json's files too.
         let sp = out.join("summary.json");
-        let text = std::fs::read_to_string(&sp)?;
+        let text = windtrain_core::fsio::read_utf8(&sp)?;
         let mut v: serde_json::Value = serde_json::from_str(&text).map_err(CliError::failed)?;
         if let Some(list) = v.get_mut("files").and_then(|f| f.as_array_mut()) {
             list.push(serde_json::json!("wind.bts"));

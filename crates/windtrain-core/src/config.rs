@@ -442,7 +442,7 @@ where
         "--set".to_string()
     };
     if let Some(path) = file {
-        let text = crate::fsio::read_text(path).map_err(|e| ConfigError::Io {
+        let text = crate::fsio::read_utf8(path).map_err(|e| ConfigError::Io {
             path: path.display().to_string(),
             message: e.to_string(),
         })?;

@@ -10,7 +10,8 @@
 //! a regular file (a FIFO would block `open` until a writer comes, a character device such as
 //! `/dev/zero` never ends, a folder is not a file) before opening it, and stop at a size bound;
 //! [`decode_text`] reads UTF-8 and falls back to Latin-1 for files written by Windows tools
-//! (OpenFAST decks, `DISCON.IN`, FAST v6 text outputs carry such bytes in comments and units).
+//! (OpenFAST decks, `DISCON.IN`, FAST v6 text outputs carry such bytes in comments and units);
+//! [`read_utf8`] is for TOML and JSON, whose formats are UTF-8 only.
 
 use std::fs::File;
 use std::io::{self, Read, Write};
@@ -209,6 +210,20 @@ pub fn read_text(path: &Path) -> io::Result<String> {
     read_bytes(path, MAX_TEXT_BYTES).map(decode_text)
 }
 
+/// The text of the regular file `path` as strict UTF-8 (TOML and JSON files, whose formats
+/// require it): invalid bytes are an error naming their offset, not a Latin-1 fallback.
+pub fn read_utf8(path: &Path) -> io::Result<String> {
+    String::from_utf8(read_bytes(path, MAX_TEXT_BYTES)?).map_err(|e| {
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!(
+                "is not UTF-8 text (invalid byte at offset {}); TOML and JSON files must be UTF-8",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -273,6 +288,8 @@ mod tests {
         let p = d.join("DISCON.IN");
         std::fs::write(&p, b"2 ! VS_ControlMode \xb0\n").unwrap();
         assert_eq!(read_text(&p).unwrap(), "2 ! VS_ControlMode °\n");
+        let e = read_utf8(&p).unwrap_err().to_string();
+        assert!(e.contains("UTF-8") && e.contains("offset 19"), "{e}");
     }
 
     /// A FIFO stays a FIFO and gets the bytes (renaming over it would replace it with a regular

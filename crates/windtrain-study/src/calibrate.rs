@@ -1308,6 +1308,25 @@ pub fn read_spec(path: &Path) -> Result<CalibrationSpec, StudyError> {
     Ok(windtrain_core::load::<CalibrationSpec>(Some(path), &[])?)
 }
 
+/// A spec's target and free-parameter lists must not be empty; `source` names where they came
+/// from (the spec file, or `--target`/`--free`). Front ends call this once the lists are
+/// complete, so a spec cut after its tolerance line names its file instead of reporting
+/// "invalid scenario: target: ..." (reliability review, defect 18).
+pub fn check_spec_lists(spec: &CalibrationSpec, source: &str) -> Result<(), StudyError> {
+    for (empty, key, flag) in [
+        (spec.target.is_empty(), "target", "--target"),
+        (spec.free.is_empty(), "free", "--free"),
+    ] {
+        if empty {
+            return Err(StudyError::Data(format!(
+                "{source}: no `{key}` entry ([[{key}]] tables in the spec, or {flag}): a \
+                 calibration needs at least one"
+            )));
+        }
+    }
+    Ok(())
+}
+
 impl Validate for CalibrationSpec {
     /// The checks that need no scenario: tolerance and iteration count.
     fn validate(&self) -> Result<(), ConfigError> {
@@ -1320,4 +1339,36 @@ impl Validate for CalibrationSpec {
 /// Map of the free parameters' fitted values by path (for callers that look values up).
 pub fn value_map(c: &Calibration) -> HashMap<String, f64> {
     c.values().into_iter().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+
+    /// The reliability review's CB-spec-T30: `paper-calibration.toml` cut after 300 bytes (its
+    /// header comments) reads as the default spec, which has no target; the message names the
+    /// file and the key (it was `invalid scenario: target: ...`).
+    #[test]
+    fn a_spec_without_targets_names_its_file() {
+        let full = std::fs::read(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../data/scenarios/paper-calibration.toml"),
+        )
+        .unwrap();
+        let dir = std::env::temp_dir().join(format!("windtrain-spec-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("s3.toml");
+        std::fs::write(&p, &full[..300]).unwrap();
+        let spec = read_spec(&p).unwrap();
+        let e = check_spec_lists(&spec, &p.display().to_string())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("s3.toml") && e.contains("`target`") && !e.contains("invalid scenario"),
+            "{e}"
+        );
+        std::fs::write(&p, &full).unwrap();
+        check_spec_lists(&read_spec(&p).unwrap(), "s3.toml").unwrap();
+    }
 }

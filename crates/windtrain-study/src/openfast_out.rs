@@ -83,13 +83,16 @@ const WITHOUT_TIME: i16 = 2;
 const NO_COMPRESS_WITHOUT_TIME: i16 = 3;
 const CHAN_LEN_IN: i16 = 4;
 
-/// Read the file at `path`: binary if its extension is `.outb`, text otherwise.
+/// Read the file at `path`: binary if its extension is `.outb`, text otherwise (UTF-8, or Latin-1
+/// as FAST v6 wrote units such as `(kN·m)`). A FIFO, a device or a folder is refused at once.
 pub fn read(path: &Path) -> Result<OpenFastOutput, OpenFastError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| OpenFastError::Io {
-        path: name.clone(),
-        message: e.to_string(),
-    })?;
+    // no bound beyond the file's length: every binary count is checked against it
+    let bytes =
+        windtrain_core::fsio::read_bytes(path, u64::MAX).map_err(|e| OpenFastError::Io {
+            path: name.clone(),
+            message: e.to_string(),
+        })?;
     let binary = path
         .extension()
         .and_then(|e| e.to_str())
@@ -97,7 +100,7 @@ pub fn read(path: &Path) -> Result<OpenFastOutput, OpenFastError> {
     if binary {
         parse_binary(&bytes, &name)
     } else {
-        let text = String::from_utf8_lossy(&bytes);
+        let text = windtrain_core::fsio::decode_text(bytes);
         parse_text(&text, &name)
     }
 }
@@ -250,7 +253,18 @@ pub fn parse_binary(bytes: &[u8], path: &str) -> Result<OpenFastOutput, OpenFast
             message: "NumOutChans = 0: the file has no output channel".into(),
         });
     }
+    let at_nt = c.pos;
     let nt = c.count("NT")?;
+    // a header and no sample was reported without the file as an empty torque series (review
+    // defect 18)
+    if nt == 0 {
+        return Err(OpenFastError::Binary {
+            path: path.into(),
+            offset: at_nt as u64,
+            message: "NT = 0: the file holds no time step".into(),
+        });
+    }
+    let at_time = c.pos;
     let (a, b) = (c.f64("time scaling")?, c.f64("time scaling")?);
     let packed = id != NO_COMPRESS_WITHOUT_TIME;
     let (scl, off) = if packed {
@@ -299,11 +313,34 @@ pub fn parse_binary(bytes: &[u8], path: &str) -> Result<OpenFastOutput, OpenFast
                 message: format!("time scaling TimeScl = {a}, TimeOff = {b} is unusable"),
             });
         }
-        (0..nt)
+        let at_col = c.pos;
+        let t: Vec<f64> = (0..nt)
             .map(|_| Ok((f64::from(c.i32("time")?) - b) / a))
-            .collect::<Result<_, OpenFastError>>()?
+            .collect::<Result<_, OpenFastError>>()?;
+        if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
+            return Err(OpenFastError::Binary {
+                path: path.into(),
+                offset: (at_col + 4 * k) as u64,
+                message: format!(
+                    "time column: sample {k} at {} s does not follow sample {} at {} s \
+                     (times must increase)",
+                    t[k],
+                    k - 1,
+                    t[k - 1]
+                ),
+            });
+        }
+        t
     } else {
-        // a = TimeOut1, b = TimeIncr.
+        // a = TimeOut1, b = TimeIncr (a zero or negative step was reported without the file,
+        // review defect 18).
+        if nt > 1 && b.is_finite() && b <= 0.0 {
+            return Err(OpenFastError::Binary {
+                path: path.into(),
+                offset: (at_time + 8) as u64,
+                message: format!("TimeIncr = {b} s must be positive (times must increase)"),
+            });
+        }
         (0..nt).map(|k| a + b * k as f64).collect()
     };
     // Non-finite time scaling (or a TimeScl so small the division overflows) gave NaN or
@@ -401,6 +438,18 @@ pub fn parse_text(text: &str, path: &str) -> Result<OpenFastOutput, OpenFastErro
                         message: format!("Time = {v} s is not finite"),
                     });
                 }
+                // a repeated or backward time was reported without the file (review defect 18)
+                0 if time_s.last().is_some_and(|&prev| v <= prev) => {
+                    return Err(OpenFastError::Text {
+                        path: path.into(),
+                        line: i + 1,
+                        message: format!(
+                            "Time = {v} s does not follow the previous row's {} s (times must \
+                             increase)",
+                            time_s.last().copied().unwrap_or(f64::NAN)
+                        ),
+                    });
+                }
                 0 => time_s.push(v),
                 j if j < n => channels[j - 1].push(v),
                 _ => {}
@@ -414,6 +463,13 @@ pub fn parse_text(text: &str, path: &str) -> Result<OpenFastOutput, OpenFastErro
                 message: format!("{count} values for {n} channels"),
             });
         }
+    }
+    if time_s.is_empty() {
+        return Err(OpenFastError::Text {
+            path: path.into(),
+            line: header + 2,
+            message: "no time step follows the units line".into(),
+        });
     }
     let description = lines[..header]
         .iter()
@@ -668,6 +724,62 @@ mod tests {
             e.contains("byte 2") && e.contains("NumOutChans = -1"),
             "{e}"
         );
+    }
+
+    /// A zero or negative `TimeIncr`, and a file of no time step, name the file and the byte of
+    /// the field (they were `torque series: times must increase strictly ...` without the file:
+    /// reliability review, defect 18).
+    #[test]
+    fn a_time_step_that_does_not_advance_names_the_file_and_field() {
+        let bytes = std::fs::read(fixture("ramp.outb")).unwrap();
+        // FileID 2: FileID i16, NumOutChans i32, NT i32, TimeOut1 f64 at 10, TimeIncr f64 at 18
+        for incr in [0.0f64, -0.025] {
+            let mut b = bytes.clone();
+            b[18..26].copy_from_slice(&incr.to_le_bytes());
+            let e = parse_binary(&b, "z.outb").unwrap_err().to_string();
+            assert!(
+                e.starts_with("z.outb: byte 18:") && e.contains("TimeIncr"),
+                "{e}"
+            );
+        }
+        let mut b = bytes;
+        b[6..10].copy_from_slice(&0i32.to_le_bytes());
+        let e = parse_binary(&b, "z.outb").unwrap_err().to_string();
+        assert!(
+            e.starts_with("z.outb: byte 6:") && e.contains("NT = 0"),
+            "{e}"
+        );
+        let head = "Time\tRotTorq\n(s)\t(kN-m)\n";
+        for (rows, line) in [("0\t1\n0.5\t1\n0.4\t1\n", 5), ("0\t1\n0\t1\n", 4), ("", 2)] {
+            let e = parse_text(&format!("{head}{rows}"), "t.out")
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with(&format!("t.out: line {line}:")),
+                "{rows:?}: {e}"
+            );
+        }
+    }
+
+    /// FAST v6.10a wrote `(kN·m)` with `·` as the Latin-1 byte 0xB7 (pCrunch's `DLC2.3_1.out`):
+    /// it reads as kN m, the same torque as `(kN-m)` (it was `unknown unit kN\u{fffd}m`).
+    #[test]
+    fn a_latin1_unit_in_a_fast_v6_text_output_reads() {
+        let dir = std::env::temp_dir().join(format!("windtrain-of-latin1-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("DLC.out");
+        let mut bytes = b"FAST v6.10a\nTime\tRotTorq\n(s)\t(kN".to_vec();
+        bytes.extend_from_slice(b"\xb7m)\n0\t1.5\n0.5\t2.5\n");
+        std::fs::write(&p, &bytes).unwrap();
+        let (_, q) = read(&p).unwrap().rotor_torque_n_m().unwrap();
+        assert_eq!(q, [1500.0, 2500.0]);
+        // a FIFO is refused at once (it blocked the reader forever: defect 11)
+        let fifo = dir.join("pipe.outb");
+        let _ = std::fs::remove_file(&fifo);
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        assert!(matches!(made, Ok(s) if s.success()));
+        let e = read(&fifo).unwrap_err().to_string();
+        assert!(e.contains("pipe.outb") && e.contains("FIFO"), "{e}");
     }
 
     #[test]

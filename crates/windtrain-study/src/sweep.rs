@@ -84,7 +84,7 @@ fn read_case<R: DeserializeOwned>(path: &Path, case: &SweepCase) -> Result<Optio
     if !path.exists() {
         return Ok(None);
     }
-    let text = std::fs::read_to_string(path).map_err(|e| StudyError::io(path, e))?;
+    let text = windtrain_core::fsio::read_utf8(path).map_err(|e| StudyError::io(path, e))?;
     let file: CaseFile<R> = serde_json::from_str(&text).map_err(|e| StudyError::Resume {
         path: path.display().to_string(),
         message: format!("unreadable case file ({e}); delete it to recompute"),
@@ -108,7 +108,7 @@ pub fn check_base<T: Serialize>(dir: &Path, base: &T, resume: bool) -> Result<()
     let path = dir.join("base.json");
     let value = serde_json::to_value(base).map_err(|e| StudyError::io(&path, e))?;
     if resume && path.exists() {
-        let text = std::fs::read_to_string(&path).map_err(|e| StudyError::io(&path, e))?;
+        let text = windtrain_core::fsio::read_utf8(&path).map_err(|e| StudyError::io(&path, e))?;
         let old: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| StudyError::Resume {
                 path: path.display().to_string(),

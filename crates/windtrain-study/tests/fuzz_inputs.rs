@@ -241,6 +241,11 @@ fn fuzz_calibration_spec() {
 /// where the file has the channels (the reader keeps samples as stored; the series check them).
 fn openfast_usable(f: &windtrain_study::openfast_out::OpenFastOutput) -> Result<bool, String> {
     mutate::all_finite("time_s", &f.time_s)?;
+    // a time column that is empty or does not advance is refused by the reader, naming the file
+    // (it reached the torque series without it: reliability review, defect 18)
+    if f.time_s.is_empty() || f.time_s.windows(2).any(|w| w[1] <= w[0]) {
+        return Err("accepted a time column that is empty or does not increase".into());
+    }
     if f.channels.len() != f.names.len() || f.units.len() != f.names.len() {
         return Err("channel, name and unit counts differ".into());
     }
@@ -345,7 +350,7 @@ fn fuzz_openfast_text() {
                 &["Time", "RotTorq", "LSShftTq", "RotSpeed", "(kN-m)"],
             )
         },
-        |input| match parse_text(&String::from_utf8_lossy(input), name) {
+        |input| match parse_text(&windtrain_core::fsio::decode_text(input.to_vec()), name) {
             Ok(f) => openfast_usable(&f),
             Err(e) => openfast_err_ok(&e, name),
         },

@@ -234,9 +234,12 @@ fn tower_totals(field: &WindField, nt: usize) -> Vec<f32> {
     out
 }
 
-/// Read a `.bts` file.
+/// Read a `.bts` file (a regular file only: a FIFO, a device or a folder is refused at once).
 pub fn read_bts(path: &Path) -> Result<BtsField, WindError> {
-    let bytes = std::fs::read(path).map_err(|e| WindError::io(path, e))?;
+    // No size bound beyond the file's own length: the header is checked against it before any
+    // field is allocated.
+    let bytes =
+        windtrain_core::fsio::read_bytes(path, u64::MAX).map_err(|e| WindError::io(path, e))?;
     read_bts_bytes(&bytes, &path.display().to_string())
 }
 
