@@ -277,8 +277,11 @@ impl RoscoParams {
                 &d.file,
                 d.line("PC_MaxPit"),
                 format!(
-                    "PC_MaxPit = {} rad must exceed PC_MinPit = {} rad",
-                    self.pc_max_pit_rad, self.pc_min_pit_rad
+                    "PC_MaxPit = {} rad (line {}) must exceed PC_MinPit = {} rad (line {})",
+                    self.pc_max_pit_rad,
+                    d.line("PC_MaxPit"),
+                    self.pc_min_pit_rad,
+                    d.line("PC_MinPit")
                 ),
             ));
         }

@@ -3,6 +3,7 @@
 //! duplicated entry is refused naming both lines; Latin-1 bytes in comments read. And the
 //! controller, stepped on files at the edge of what validates, never panics and keeps its
 //! commands inside the file's limits.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use windtrain_aero::control::{RoscoController, RoscoParams};
 use windtrain_aero::discon::{Discon, NREL5MW_DISCON};
@@ -39,6 +40,9 @@ fn line_of(name: &str) -> usize {
     Discon::nrel5mw().unwrap().line(name)
 }
 
+/// Edits of the shipped file, and the two entries the error must name.
+type Case<'a> = (Vec<(&'a str, &'a str)>, &'a str, &'a str);
+
 fn refused(edits: &[(&str, &str)]) -> String {
     let d = Discon::parse(&edit(edits), "d.IN").unwrap();
     RoscoParams::from_discon(&d).unwrap_err().to_string()
@@ -49,7 +53,7 @@ fn refused(edits: &[(&str, &str)]) -> String {
 #[test]
 fn inconsistent_pairs_are_refused_naming_both_entries_and_lines() {
     let all_two = vec!["2.0"; 60].join(" ");
-    let cases: Vec<(Vec<(&str, &str)>, &str, &str)> = vec![
+    let cases: Vec<Case> = vec![
         (vec![("VS_MinOMSpd", "123.0")], "VS_MinOMSpd", "VS_RefSpd"),
         (vec![("VS_MinOMSpd", "1e6")], "VS_MinOMSpd", "VS_RefSpd"),
         (vec![("VS_MinTq", "1.0e6")], "VS_MinTq", "VS_MaxTq"),
@@ -87,6 +91,12 @@ fn inconsistent_pairs_are_refused_naming_both_entries_and_lines() {
             "{edits:?}: {e}"
         );
     }
+    let e = refused(&[("PC_MinPit", "1.6")]);
+    let (lmax, lmin) = (line_of("PC_MaxPit"), line_of("PC_MinPit"));
+    assert!(
+        e.contains(&format!("line {lmax}")) && e.contains(&format!("line {lmin}")),
+        "{e}"
+    );
     let e = refused(&[("VS_MinOMSpd", "-1")]);
     assert!(e.contains("VS_MinOMSpd = -1"), "{e}");
 }
