@@ -9,19 +9,27 @@
 //!   overwrite; the same kind and scenario (a repeated run, a resumed sweep) is accepted;
 //! - takes an advisory lock, `.windtrain-output.lock`, created exclusively and holding the
 //!   process id; a second run into the folder gets [`OutDirError::Locked`]; a lock whose process
-//!   no longer exists (a killed run) is taken over; the lock is removed on drop;
+//!   no longer exists (a killed run) is taken over, by exactly one of any number of rivals: the
+//!   takeover rewrites the lock file in place under an exclusive `flock` of it, after checking
+//!   that it still names the dead process, and never removes a lock it did not write; the lock
+//!   is removed on drop;
+//! - refuses a manifest that lists a path outside the folder: absolute, with `..`, or through a
+//!   symbolic link (any component, the file itself included), naming the entry
+//!   ([`OutDirError::UnsafeEntry`]), so no deletion ever follows a link;
 //! - removes the partial files (`.NAME.partial-PID`, see [`crate::fsio::partial_path`]) that a
 //!   killed earlier run left in the folder or its sub-folders: the lock is held, so no live
 //!   writer owns them;
 //! - on [`OutDir::finish`], records the files written and removes the files an earlier run
 //!   recorded that this run did not write again (stale results), so the folder never mixes runs.
+//!   Until then the record keeps the superseded run's list (`superseded`), so a run killed after
+//!   an overwrite began still leaves the list to the next run, which removes them.
 //!
 //! Files the manifest does not list (the user's own, or from before manifests existed) are never
-//! removed. No new dependency: the lock is a file created with `create_new`, and liveness of the
-//! holder is read from `/proc` (on systems without `/proc` a lock is assumed held; the message
-//! says which file to delete).
+//! removed. No new dependency: the lock is a file created with `create_new` (taken over under
+//! `File::try_lock`), and liveness of the holder is read from `/proc` (on systems without `/proc`
+//! a lock is assumed held; the message says which file to delete).
 
-use std::io::Write;
+use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -46,6 +54,11 @@ pub struct Manifest {
     /// False while a run is writing (a folder left `complete: false` was interrupted).
     #[serde(default)]
     pub complete: bool,
+    /// Files of an earlier run that this one replaces and that are removed when it finishes
+    /// (unless written again): kept in the record while the run writes, so a killed overwrite
+    /// leaves them to the next run. Empty (and absent from the file) once a run finished.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub superseded: Vec<String>,
 }
 
 /// Why a folder cannot be written.
@@ -79,6 +92,18 @@ pub enum OutDirError {
         /// The lock file.
         lock: String,
     },
+    /// The manifest lists a path that leaves the folder (absolute, `..`, or through a link).
+    #[error(
+        "{manifest} lists {entry:?}, which {reason}; nothing was removed: delete the manifest (and check the folder) to reuse it"
+    )]
+    UnsafeEntry {
+        /// The manifest file.
+        manifest: String,
+        /// The entry as listed.
+        entry: String,
+        /// Why it is refused.
+        reason: String,
+    },
     /// The folder cannot be created, read or written.
     #[error("{path}: {message}")]
     Io {
@@ -92,7 +117,9 @@ pub enum OutDirError {
 impl crate::HasKind for OutDirError {
     fn kind(&self) -> crate::ErrorKind {
         match self {
-            OutDirError::Mismatch { .. } | OutDirError::Locked { .. } => crate::ErrorKind::Input,
+            OutDirError::Mismatch { .. }
+            | OutDirError::Locked { .. }
+            | OutDirError::UnsafeEntry { .. } => crate::ErrorKind::Input,
             OutDirError::Io { .. } => crate::ErrorKind::Io,
         }
     }
@@ -140,10 +167,17 @@ impl OutDir {
             let _ = std::fs::remove_file(&lock);
             e
         };
+        let record = read_manifest(path).map_err(release)?;
+        if let Some(m) = &record {
+            check_entries(path, m).map_err(release)?;
+        }
+        // Files an interrupted overwrite had still to remove stay on the list, whatever comes.
+        let mut superseded = record
+            .as_ref()
+            .map(|m| m.superseded.clone())
+            .unwrap_or_default();
         // A record of a run that failed before it wrote anything claims nothing.
-        let previous = read_manifest(path)
-            .map_err(release)?
-            .filter(|m| m.complete || !m.files.is_empty());
+        let previous = record.filter(|m| m.complete || !m.files.is_empty());
         if let Some(prev) = &previous
             && !overwrite
             && (prev.kind != kind || prev.scenario_hash != hash)
@@ -156,16 +190,28 @@ impl OutDir {
                 hash: hash.to_string(),
             }));
         }
+        let same = previous
+            .as_ref()
+            .is_some_and(|p| p.kind == kind && p.scenario_hash == hash);
+        let mut files = Vec::new();
+        if let Some(prev) = &previous {
+            if same {
+                files = prev.files.clone();
+            } else {
+                for f in &prev.files {
+                    if !superseded.contains(f) {
+                        superseded.push(f.clone());
+                    }
+                }
+            }
+        }
         let manifest = Manifest {
             kind: kind.to_string(),
             scenario_hash: hash.to_string(),
             tool: format!("windtrain {}", env!("CARGO_PKG_VERSION")),
-            files: previous
-                .as_ref()
-                .filter(|p| p.kind == kind && p.scenario_hash == hash)
-                .map(|p| p.files.clone())
-                .unwrap_or_default(),
+            files,
             complete: false,
+            superseded,
         };
         remove_stale_partials(path).map_err(release)?;
         let d = OutDir {
@@ -201,7 +247,6 @@ impl OutDir {
                     .into_owned()
             })
             .collect();
-        let mut removed = Vec::new();
         let same = self.previous.as_ref().is_some_and(|p| {
             p.kind == self.manifest.kind && p.scenario_hash == self.manifest.scenario_hash
         });
@@ -211,16 +256,17 @@ impl OutDir {
                     rel.push(old.clone());
                 }
             }
-        } else if let Some(prev) = &self.previous {
-            for old in &prev.files {
-                if !rel.contains(old) && is_plain_relative(old) {
-                    let p = self.path.join(old);
-                    if p.is_file() && std::fs::remove_file(&p).is_ok() {
-                        removed.push(p);
-                    }
-                }
+        }
+        let mut removed = Vec::new();
+        for old in &self.manifest.superseded {
+            if !rel.contains(old)
+                && let Some(p) = removable(&self.path, old)
+                && std::fs::remove_file(&p).is_ok()
+            {
+                removed.push(p);
             }
         }
+        self.manifest.superseded.clear();
         self.manifest.files = rel;
         self.manifest.complete = true;
         self.write_manifest()?;
@@ -270,7 +316,7 @@ impl Drop for OutDir {
     fn drop(&mut self) {
         // A run that failed or was cancelled before finishing leaves no claim on a folder that
         // had none (a folder that had one keeps it, marked incomplete).
-        if !self.finished && self.previous.is_none() {
+        if !self.finished && self.previous.is_none() && self.manifest.superseded.is_empty() {
             let _ = std::fs::remove_file(self.path.join(MANIFEST));
         }
         let _ = std::fs::remove_file(&self.lock);
@@ -283,6 +329,55 @@ fn is_plain_relative(s: &str) -> bool {
     p.is_relative()
         && p.components()
             .all(|c| matches!(c, std::path::Component::Normal(_)))
+}
+
+/// The first component of `entry` under `folder` that is a symbolic link, if any (a component
+/// that does not exist ends the walk: nothing below it can be followed).
+fn link_in(folder: &Path, entry: &str) -> Option<PathBuf> {
+    let mut p = folder.to_path_buf();
+    for c in Path::new(entry).components() {
+        p.push(c);
+        match std::fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => return Some(p),
+            Ok(_) => {}
+            Err(_) => return None,
+        }
+    }
+    None
+}
+
+/// Refuse a manifest with an entry that leaves the folder: not a plain relative path, or through
+/// a symbolic link.
+fn check_entries(folder: &Path, m: &Manifest) -> Result<(), OutDirError> {
+    for entry in m.files.iter().chain(&m.superseded) {
+        let reason = if !is_plain_relative(entry) {
+            "is not a plain path inside the folder (absolute, empty or with `..`)".to_string()
+        } else if let Some(link) = link_in(folder, entry) {
+            format!("passes through the symbolic link {}", link.display())
+        } else {
+            continue;
+        };
+        return Err(OutDirError::UnsafeEntry {
+            manifest: folder.join(MANIFEST).display().to_string(),
+            entry: entry.clone(),
+            reason,
+        });
+    }
+    Ok(())
+}
+
+/// The file `entry` names under `folder` if it may be removed: a plain relative path, no link on
+/// the way, a regular file, and (checked again at removal time, after resolving every link) its
+/// parent inside the folder.
+fn removable(folder: &Path, entry: &str) -> Option<PathBuf> {
+    if !is_plain_relative(entry) || link_in(folder, entry).is_some() {
+        return None;
+    }
+    let p = folder.join(entry);
+    let meta = std::fs::symlink_metadata(&p).ok()?;
+    let root = std::fs::canonicalize(folder).ok()?;
+    let parent = std::fs::canonicalize(p.parent()?).ok()?;
+    (meta.is_file() && parent.starts_with(&root)).then_some(p)
 }
 
 fn read_manifest(folder: &Path) -> Result<Option<Manifest>, OutDirError> {
@@ -327,8 +422,16 @@ fn remove_stale_partials(folder: &Path) -> Result<(), OutDirError> {
     walk(folder, 2)
 }
 
+/// How many times [`take_lock`] looks at a lock being written or taken over before giving up.
+const LOCK_ATTEMPTS: u32 = 200;
+
 fn take_lock(folder: &Path, lock: &Path) -> Result<(), OutDirError> {
-    for _ in 0..3 {
+    let locked = |pid| OutDirError::Locked {
+        folder: folder.display().to_string(),
+        pid,
+        lock: lock.display().to_string(),
+    };
+    for _ in 0..LOCK_ATTEMPTS {
         match std::fs::OpenOptions::new()
             .write(true)
             .create_new(true)
@@ -342,29 +445,62 @@ fn take_lock(folder: &Path, lock: &Path) -> Result<(), OutDirError> {
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
                 let text = std::fs::read_to_string(lock).unwrap_or_default();
                 match text.trim().parse::<u32>() {
-                    Ok(pid) if crate::fsio::process_alive(pid) => {
-                        return Err(OutDirError::Locked {
-                            folder: folder.display().to_string(),
-                            pid,
-                            lock: lock.display().to_string(),
-                        });
+                    Ok(pid) if crate::fsio::process_alive(pid) => return Err(locked(pid)),
+                    Ok(dead) if take_over(lock, dead).map_err(|e| io_err(lock, e))? => {
+                        return Ok(());
                     }
-                    // A dead holder, or a lock being written this instant (empty): a dead
-                    // holder's lock is removed; an empty one gets another look.
-                    Ok(_) => {
-                        let _ = std::fs::remove_file(lock);
-                    }
-                    Err(_) => std::thread::sleep(std::time::Duration::from_millis(20)),
+                    // A lock being written or taken over this instant: another look soon.
+                    _ => std::thread::sleep(std::time::Duration::from_millis(10)),
                 }
             }
             Err(e) => return Err(io_err(lock, e)),
         }
     }
-    Err(OutDirError::Locked {
-        folder: folder.display().to_string(),
-        pid: 0,
-        lock: lock.display().to_string(),
-    })
+    Err(locked(0))
+}
+
+/// Take over the lock of the dead process `dead`: under an exclusive `flock` of the lock file,
+/// check that its path still names the file opened and that it still holds `dead`, then write
+/// this process's id into it in place. Every rival does the same under the same `flock`, so only
+/// the first sees `dead`; nothing is removed, so no rival's fresh lock can be lost. False when
+/// the lock changed meanwhile (the caller looks again).
+fn take_over(lock: &Path, dead: u32) -> std::io::Result<bool> {
+    let Ok(mut f) = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .open(lock)
+    else {
+        return Ok(false);
+    };
+    if f.try_lock().is_err() || !same_file(&f, lock) {
+        return Ok(false);
+    }
+    let mut text = String::new();
+    if f.read_to_string(&mut text).is_err() || text.trim().parse::<u32>().ok() != Some(dead) {
+        return Ok(false);
+    }
+    f.set_len(0)?;
+    f.rewind()?;
+    f.write_all(std::process::id().to_string().as_bytes())?;
+    f.sync_all()?;
+    Ok(true)
+}
+
+/// Whether the open file `f` is the file `path` names now (not one removed meanwhile).
+fn same_file(f: &std::fs::File, path: &Path) -> bool {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        match (f.metadata(), std::fs::metadata(path)) {
+            (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+            _ => false,
+        }
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = (f, path);
+        std::fs::metadata(path).is_ok()
+    }
 }
 
 #[cfg(test)]
@@ -459,5 +595,96 @@ mod tests {
         assert!(is_plain_relative("cases/case-0001.json"));
         assert!(!is_plain_relative("../x"));
         assert!(!is_plain_relative("/etc/passwd"));
+    }
+
+    /// Defect 4 of the reliability review: a crafted manifest listed `sub/thesis.tex` with `sub`
+    /// a link to a folder outside, and `--overwrite` deleted the target.
+    #[cfg(unix)]
+    #[test]
+    fn a_manifest_entry_through_a_link_is_refused_and_never_removed() {
+        let d = scratch("link");
+        let outside = scratch("link-outside");
+        std::fs::create_dir_all(&outside).unwrap();
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(outside.join("thesis.tex"), "years of work").unwrap();
+        std::os::unix::fs::symlink(&outside, d.join("sub")).unwrap();
+        std::os::unix::fs::symlink(outside.join("thesis.tex"), d.join("leaf.tex")).unwrap();
+        for entry in ["sub/thesis.tex", "leaf.tex", "../x", "/etc/passwd"] {
+            let m = format!(
+                r#"{{"kind":"aero","scenario_hash":"0","tool":"t","files":["{entry}"],"complete":true}}"#
+            );
+            std::fs::write(d.join(MANIFEST), m).unwrap();
+            let e = OutDir::open(&d, "run", "aaaa", true).unwrap_err();
+            assert!(matches!(e, OutDirError::UnsafeEntry { .. }), "{e}");
+            assert!(e.to_string().contains(entry), "{e}");
+            assert!(!d.join(LOCK).exists(), "a refused open releases the lock");
+        }
+        assert!(outside.join("thesis.tex").exists());
+        // The removal itself checks again (a link put in after the open).
+        assert!(removable(&d, "sub/thesis.tex").is_none());
+        assert!(removable(&d, "leaf.tex").is_none());
+        std::fs::write(d.join("plain.csv"), "x").unwrap();
+        assert_eq!(removable(&d, "plain.csv"), Some(d.join("plain.csv")));
+    }
+
+    /// Defect 14: an `--overwrite` killed before it finished recorded `files: []`, so the next
+    /// run forgot the earlier run's files and left them for ever.
+    #[test]
+    fn a_killed_overwrite_leaves_the_stale_list_to_the_next_run() {
+        let d = scratch("killed");
+        let o = OutDir::open(&d, "run", "seed5", false).unwrap();
+        std::fs::write(d.join("wind.bts"), "5").unwrap();
+        std::fs::write(d.join("gear.csv"), "5").unwrap();
+        o.finish(&["wind.bts", "gear.csv"]).unwrap();
+        // The overwrite starts, writes gear.csv, and is killed: no drop, its lock left behind
+        // holding a pid that no longer exists.
+        let o = OutDir::open(&d, "run", "seed6", true).unwrap();
+        std::fs::write(d.join("gear.csv"), "6").unwrap();
+        std::mem::forget(o);
+        std::fs::write(d.join(LOCK), "4294967294").unwrap();
+        let m = read_manifest(&d).unwrap().unwrap();
+        assert!(!m.complete && m.superseded.contains(&"wind.bts".to_string()));
+        // The rerun, without --overwrite, removes what the seed-5 run left.
+        let o = OutDir::open(&d, "run", "seed6", false).unwrap();
+        let removed = o.finish(&["gear.csv"]).unwrap();
+        assert_eq!(removed, vec![d.join("wind.bts")]);
+        let m = read_manifest(&d).unwrap().unwrap();
+        assert!(m.complete && m.superseded.is_empty());
+        assert_eq!(m.files, vec!["gear.csv".to_string()]);
+        let text = std::fs::read_to_string(d.join(MANIFEST)).unwrap();
+        assert!(!text.contains("superseded"), "{text}");
+    }
+
+    /// Defect 16: eight runs at once on a dead process's lock, two of them proceeded. Eight
+    /// threads race (the lock check sees this process alive, so a thread holding the lock
+    /// refuses the others exactly as another process would), 40 rounds.
+    #[test]
+    fn exactly_one_of_eight_rivals_takes_over_a_stale_lock() {
+        let d = scratch("race");
+        std::fs::create_dir_all(&d).unwrap();
+        for round in 0..40 {
+            std::fs::write(d.join(LOCK), "4294967294").unwrap();
+            let barrier = std::sync::Barrier::new(8);
+            let results: Vec<Result<OutDir, OutDirError>> = std::thread::scope(|s| {
+                let hs: Vec<_> = (0..8)
+                    .map(|_| {
+                        s.spawn(|| {
+                            barrier.wait();
+                            OutDir::open(&d, "run", "aaaa", false)
+                        })
+                    })
+                    .collect();
+                hs.into_iter().map(|h| h.join().unwrap()).collect()
+            });
+            let won = results.iter().filter(|r| r.is_ok()).count();
+            assert_eq!(won, 1, "round {round}: {won} winners");
+            for r in &results {
+                if let Err(e) = r {
+                    assert!(matches!(e, OutDirError::Locked { .. }), "{e}");
+                }
+            }
+            drop(results);
+            assert!(!d.join(LOCK).exists());
+        }
     }
 }
