@@ -194,7 +194,7 @@ impl PyGearModel {
         n_threads: Option<i64>,
         progress: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let series = if let Ok(c) = torque.extract::<f64>() {
+        let mut series = if let Ok(c) = torque.extract::<f64>() {
             TorqueSeries::constant(c)
         } else if let Ok((t, q)) = torque.extract::<(
             PyArrayLike1<'py, f64, AllowTypeChange>,
@@ -211,6 +211,17 @@ impl PyGearModel {
             ));
         };
         let cfg = PyGearSimConfig::extract_arg(sim, "sim")?;
+        if torque.extract::<f64>().is_err() {
+            // A record must cover the run (re-based when it starts late), as on the CLI.
+            let fit = windtrain::study::pipeline::fit_external_torque(
+                &mut series,
+                cfg.duration_s,
+                self.config.nominal_carrier_torque_n_m(),
+                "torque",
+            )
+            .py_err()?;
+            crate::errors::warn_all(py, &fit.warnings)?;
+        }
         let threads = runner::threads_arg(n_threads)?;
         let m = &self.inner;
         let r = runner::run(py, "gear", threads, progress, |p| {

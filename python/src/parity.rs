@@ -281,6 +281,7 @@ fn run_from(result: &Bound<'_, PyAny>) -> PyResult<RunResult> {
         step_s: g.getattr("step_s")?.extract()?,
         load_sharing,
         planet_sharing: planet_sharing.clone(),
+        torque_time_shift_s: 0.0,
     };
     Ok(RunResult {
         scenario,

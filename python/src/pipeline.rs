@@ -202,6 +202,17 @@ pub fn gear_stage<'py>(
     })?
     .py_err()?;
     emit(py, &windtrain::study::scenario_warnings(&s).py_err()?)?;
+    if g.torque_time_shift_s != 0.0 {
+        // The series started late (an OpenFAST record): driven from its first sample, said so.
+        crate::errors::warn_all(
+            py,
+            &[format!(
+                "aero series: the record starts at {} s; the gear is driven from its first \
+                 sample, re-based to t = 0",
+                g.torque_time_shift_s
+            )],
+        )?;
+    }
     let d = gear_dict(py, g)?;
     Ok(d)
 }

@@ -27,15 +27,10 @@ pub fn threads_arg(n_threads: Option<i64>) -> PyResult<Option<usize>> {
         Some(n) => windtrain::core::threads::check("n_threads", n)
             .map(Some)
             .map_err(|e| config_error(Some("n_threads"), format!("{e} or None"))),
-        None => {
-            if std::env::var_os("RAYON_NUM_THREADS").is_some() {
-                return Ok(None);
-            }
-            Ok(std::env::var("OMP_NUM_THREADS")
-                .ok()
-                .and_then(|s| s.trim().parse::<usize>().ok())
-                .filter(|n| *n >= 1))
-        }
+        // The environment's count through the same check (the rule is in core, for both
+        // front ends): a bad RAYON_NUM_THREADS / OMP_NUM_THREADS is a ConfigError naming it.
+        None => windtrain::core::threads::from_env()
+            .map_err(|e| config_error(crate::errors::field_of(&e).as_deref(), e.to_string())),
     }
 }
 

@@ -181,6 +181,20 @@ def make_fixtures(work: Path, binary: str) -> None:
         '[wind]\ngrid_ny = 8\ngrid_nz = 8\n')
     (work / "elsewhere").mkdir()
 
+    # Issue 21, process and folder rows: a crafted manifest through a link (OS-manifest-symlink),
+    # FAST text outputs that start at 60 s (OB-cover-start/-end) or hold one sample (OT-one-row).
+    (work / "precious").mkdir()
+    (work / "precious" / "thesis.tex").write_text("years of work\n")
+    (work / "crafted").mkdir()
+    (work / "crafted" / "sub").symlink_to("../precious")
+    (work / "crafted" / ".windtrain-output.json").write_text(
+        '{"kind":"aero","scenario_hash":"0","tool":"windtrain 0.1.0",'
+        '"files":["sub/thesis.tex"],"complete":true}')
+    head = "\nprobe record\n\nTime\tRotSpeed\tRotTorq\n(s)\t(rpm)\t(kN-m)\n"
+    rows = "".join(f"{60 + 0.02 * k:.2f}\t11.0\t1300.0\n" for k in range(16))
+    (work / "of_late.out").write_text(head + rows)
+    (work / "of_one.out").write_text(head + "0.0\t11.0\t1300.0\n")
+
 
 # ---------------------------------------------------------------------------------------------
 # Running and classifying
@@ -349,6 +363,7 @@ def run_probe(p: dict, args, work: Path) -> tuple[str | None, float]:
     env = dict(os.environ)
     env.setdefault("RUST_BACKTRACE", "1")
     env["WINDTRAIN_ROOT"] = str(ROOT)
+    env.update(p.get("env", {}))
     cwd = work / p.get("cwd", ".")
     if "mkdir" in p:
         (work / p["mkdir"]).mkdir(parents=True, exist_ok=True)

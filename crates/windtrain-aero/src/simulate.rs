@@ -162,40 +162,46 @@ impl AeroTimeSeries {
 
 impl AeroTimeSeries {
     /// Empty series for `n_blades` blades with room for `n_steps` samples (the only allocation of
-    /// the outputs).
-    pub(crate) fn with_capacity(n_blades: usize, n_steps: usize, omega_rad_s: f64) -> Self {
-        AeroTimeSeries {
-            time_s: Vec::with_capacity(n_steps),
-            azimuth_rad: Vec::with_capacity(n_steps),
+    /// the outputs), reserved with `try_reserve_exact`: a memory limit that refuses them is an
+    /// error naming the series and `duration_s` / `dt_s`, not an allocation abort.
+    pub(crate) fn with_capacity(
+        n_blades: usize,
+        n_steps: usize,
+        omega_rad_s: f64,
+    ) -> Result<Self, AeroError> {
+        let what = "the rotor time series";
+        let fields = ["duration_s", "dt_s"];
+        let buf = || windtrain_core::alloc::try_with_capacity::<f64>(n_steps, what, &fields);
+        let count = || windtrain_core::alloc::try_with_capacity::<u32>(n_steps, what, &fields);
+        let per_blade = || (0..n_blades).map(|_| buf()).collect::<Result<Vec<_>, _>>();
+        Ok(AeroTimeSeries {
+            time_s: buf()?,
+            azimuth_rad: buf()?,
             rotor_speed_rad_s: omega_rad_s,
-            rotor_speed_series_rad_s: Vec::with_capacity(n_steps),
-            pitch_rad: Vec::with_capacity(n_steps),
-            rotor_wind_speed_m_s: Vec::with_capacity(n_steps),
+            rotor_speed_series_rad_s: buf()?,
+            pitch_rad: buf()?,
+            rotor_wind_speed_m_s: buf()?,
             generator_torque_n_m: Vec::new(),
             electrical_power_w: Vec::new(),
-            hub_torque_n_m: Vec::with_capacity(n_steps),
-            rotor_thrust_n: Vec::with_capacity(n_steps),
-            power_w: Vec::with_capacity(n_steps),
-            blade_torque_n_m: (0..n_blades).map(|_| Vec::with_capacity(n_steps)).collect(),
-            blade_thrust_n: (0..n_blades).map(|_| Vec::with_capacity(n_steps)).collect(),
-            blade_root_flap_moment_n_m: (0..n_blades)
-                .map(|_| Vec::with_capacity(n_steps))
-                .collect(),
-            blade_root_edge_moment_n_m: (0..n_blades)
-                .map(|_| Vec::with_capacity(n_steps))
-                .collect(),
-            hub_force_y_n: Vec::with_capacity(n_steps),
-            hub_force_z_n: Vec::with_capacity(n_steps),
-            hub_moment_y_n_m: Vec::with_capacity(n_steps),
-            hub_moment_z_n_m: Vec::with_capacity(n_steps),
-            hub_wind_speed_m_s: Vec::with_capacity(n_steps),
-            n_converged: Vec::with_capacity(n_steps),
-            n_fallback: Vec::with_capacity(n_steps),
-            n_no_valid_phi: Vec::with_capacity(n_steps),
+            hub_torque_n_m: buf()?,
+            rotor_thrust_n: buf()?,
+            power_w: buf()?,
+            blade_torque_n_m: per_blade()?,
+            blade_thrust_n: per_blade()?,
+            blade_root_flap_moment_n_m: per_blade()?,
+            blade_root_edge_moment_n_m: per_blade()?,
+            hub_force_y_n: buf()?,
+            hub_force_z_n: buf()?,
+            hub_moment_y_n_m: buf()?,
+            hub_moment_z_n_m: buf()?,
+            hub_wind_speed_m_s: buf()?,
+            n_converged: count()?,
+            n_fallback: count()?,
+            n_no_valid_phi: count()?,
             no_valid_phi_events: Vec::with_capacity(MAX_EVENTS),
             elements: None,
             warnings: Vec::new(),
-        }
+        })
     }
 
     /// Append one step's rotor loads (time `t_s`, blade-1 azimuth `psi_rad`, speed `omega_rad_s`,
@@ -552,7 +558,7 @@ fn simulate_prescribed(
     progress.add_total(n_steps as u64);
     let rotor = RotorGeometry::new(turbine, run.yaw_misalignment_rad);
     let mut state = MarchState::new(turbine, inflow.hub_mean_speed_m_s(), run.dt_s);
-    let mut ts = AeroTimeSeries::with_capacity(turbine.n_blades, n_steps, omega);
+    let mut ts = AeroTimeSeries::with_capacity(turbine.n_blades, n_steps, omega)?;
     let mut rec = run
         .record_elements
         .then(|| ElementRecord::new(turbine, n_steps));
@@ -640,9 +646,14 @@ fn simulate_controlled(
     progress.add_total(n_steps as u64);
     let rotor = RotorGeometry::new(turbine, run.yaw_misalignment_rad);
     let mut state = MarchState::new(turbine, inflow.hub_mean_speed_m_s(), dt);
-    let mut ts = AeroTimeSeries::with_capacity(turbine.n_blades, n_steps, omega);
-    ts.generator_torque_n_m.reserve_exact(n_steps);
-    ts.electrical_power_w.reserve_exact(n_steps);
+    let mut ts = AeroTimeSeries::with_capacity(turbine.n_blades, n_steps, omega)?;
+    for v in [&mut ts.generator_torque_n_m, &mut ts.electrical_power_w] {
+        *v = windtrain_core::alloc::try_with_capacity(
+            n_steps,
+            "the rotor time series",
+            &["duration_s", "dt_s"],
+        )?;
+    }
     let mut rec = run
         .record_elements
         .then(|| ElementRecord::new(turbine, n_steps));

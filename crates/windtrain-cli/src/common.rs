@@ -1,7 +1,8 @@
 //! Options and helpers shared by every subcommand.
 
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use clap::{Args, ValueEnum};
@@ -124,7 +125,8 @@ pub struct Common {
     /// Output format of the summary on stdout.
     #[arg(long, value_enum, default_value_t = OutputFormat::Text)]
     pub format: OutputFormat,
-    /// Worker threads for parallel parts (default: all cores, or RAYON_NUM_THREADS).
+    /// Worker threads for parallel parts, 1 to 1024 (default: RAYON_NUM_THREADS, else
+    /// OMP_NUM_THREADS, else all cores; the variables get the same check).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// Do not draw progress bars.
@@ -138,10 +140,9 @@ impl Common {
     where
         T: Serialize + DeserializeOwned + Default + Validate,
     {
-        if let Some(n) = self.threads {
-            // The bound the Python module's n_threads has too.
-            windtrain_core::threads::check("--threads", i64::try_from(n).unwrap_or(i64::MAX))?;
-        }
+        // The bound the Python module's n_threads has too, and for RAYON_NUM_THREADS /
+        // OMP_NUM_THREADS when --threads is not given.
+        windtrain_core::threads::resolve(self.threads, "--threads")?;
         Ok(windtrain_core::load::<T>(
             self.config.as_deref(),
             &self.set,
@@ -181,6 +182,8 @@ impl Common {
 
     /// Run `work` with a progress bar (unless suppressed) and Ctrl-C turned into cancellation.
     /// The closure gets the shared [`Progress`]; it runs on a rayon pool of `--threads` size.
+    /// The drawer stops however the work ends: a panic in it unwinds out of here at once (to
+    /// [`catch_internal`]) instead of leaving the drawer waiting for a flag that never comes.
     pub fn run_with_progress<R, F>(&self, label: &str, work: F) -> R
     where
         F: FnOnce(&Progress) -> R + Send,
@@ -190,12 +193,12 @@ impl Common {
         install_ctrlc(&progress);
         let show = self.show_progress();
         let threads = self.threads;
+        let finished = AtomicBool::new(false);
         std::thread::scope(|s| {
             let p = Arc::clone(&progress);
-            let finished = Arc::new(std::sync::atomic::AtomicBool::new(false));
-            let f2 = Arc::clone(&finished);
+            let f2 = &finished;
             let label = label.to_string();
-            let drawer = s.spawn(move || {
+            s.spawn(move || {
                 if !show {
                     return;
                 }
@@ -207,19 +210,91 @@ impl Common {
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
                 );
                 bar.set_message(label);
-                while !f2.load(std::sync::atomic::Ordering::Relaxed) {
+                while !f2.load(Ordering::Relaxed) {
                     bar.set_length(p.total());
                     bar.set_position(p.done());
                     std::thread::sleep(Duration::from_millis(100));
                 }
                 bar.finish_and_clear();
             });
-            let out = windtrain_core::with_threads(threads, || work(&progress));
-            finished.store(true, std::sync::atomic::Ordering::Relaxed);
-            let _ = drawer.join();
-            out
+            let _stop = RaiseOnDrop(&finished);
+            windtrain_core::with_threads(threads, || {
+                test_panic_hook();
+                work(&progress)
+            })
         })
     }
+}
+
+/// Raises its flag when dropped: on return and on unwinding alike.
+struct RaiseOnDrop<'a>(&'a AtomicBool);
+
+impl Drop for RaiseOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+}
+
+/// Debug builds only (the black-box tests run those): `WINDTRAIN_TEST_PANIC_IN_WORK=1` makes the
+/// work of every long command panic, the one way to reach the panic path from outside once no
+/// input panics. Absent from release builds.
+fn test_panic_hook() {
+    #[cfg(debug_assertions)]
+    if std::env::var_os("WINDTRAIN_TEST_PANIC_IN_WORK").is_some() {
+        panic!("deliberate test panic (WINDTRAIN_TEST_PANIC_IN_WORK)");
+    }
+}
+
+/// The text of a panic payload (`&str` or `String`; anything else described generically).
+fn panic_text(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "a panic without a message".to_string()
+    }
+}
+
+/// Run a command, turning a panic anywhere under it (this thread or a worker) into one error of
+/// kind `Failed` (exit 1): `internal error (a bug in windtrain): MESSAGE at FILE:LINE`. While
+/// `f` runs, the panic hook records the first panic instead of printing Rust's multi-line report
+/// (with `RUST_BACKTRACE` set it prints a backtrace as well); the previous hook is restored after.
+/// Unwinding drops every open [`windtrain_core::OutDir`] on the way, so the folder's lock is
+/// released and its record stays `complete: false` (a folder that had none keeps none).
+pub fn catch_internal(f: impl FnOnce() -> CliResult) -> CliResult {
+    let first: Arc<Mutex<Option<String>>> = Arc::new(Mutex::new(None));
+    let slot = Arc::clone(&first);
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let mut text = panic_text(info.payload());
+        if let Some(at) = info.location() {
+            text = format!("{text} at {}:{}", at.file(), at.line());
+        }
+        if std::env::var_os("RUST_BACKTRACE").is_some() {
+            eprintln!(
+                "windtrain: panic: {text}\n{}",
+                std::backtrace::Backtrace::force_capture()
+            );
+        }
+        if let Ok(mut g) = slot.lock()
+            && g.is_none()
+        {
+            *g = Some(text);
+        }
+    }));
+    let out = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    std::panic::set_hook(previous);
+    out.unwrap_or_else(|payload| {
+        let text = first
+            .lock()
+            .ok()
+            .and_then(|mut g| g.take())
+            .unwrap_or_else(|| panic_text(payload.as_ref()));
+        Err(CliError::failed(format!(
+            "internal error (a bug in windtrain): {text}"
+        )))
+    })
 }
 
 /// Ctrl-C sets the cancel flag of the current long computation; a second Ctrl-C exits.
@@ -257,5 +332,62 @@ pub fn print_stdout(text: &str) -> CliResult {
         Ok(()) => Ok(()),
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         Err(e) => Err(CliError::failed(format!("cannot write to stdout: {e}"))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn common(quiet: bool) -> Common {
+        Common {
+            config: None,
+            set: Vec::new(),
+            format: OutputFormat::Text,
+            threads: Some(2),
+            quiet,
+        }
+    }
+
+    /// Defect 2 of the reliability review: a panicking work closure hung the default (progress
+    /// bar) mode for ever. Now it unwinds within the drawer's 100 ms poll and becomes one
+    /// internal-error line of exit code 1. The 10 s bound is a hang detector, not a timing.
+    #[test]
+    fn a_panic_in_the_work_ends_the_command_with_an_internal_error() {
+        for quiet in [false, true] {
+            let (tx, rx) = std::sync::mpsc::channel();
+            std::thread::spawn(move || {
+                let r = catch_internal(|| {
+                    common(quiet).run_with_progress("test", |_p| -> CliResult {
+                        // A panic on another thread, re-raised in the work as a stage's
+                        // parallel loop re-raises a worker's.
+                        std::thread::scope(|s| {
+                            s.spawn(|| panic!("boom in a worker"));
+                        });
+                        Ok(())
+                    })
+                });
+                let _ = tx.send(r);
+            });
+            let r = rx
+                .recv_timeout(Duration::from_secs(10))
+                .expect("the panicking command must not hang");
+            let e = r.unwrap_err();
+            assert_eq!(e.exit_code(), 1);
+            let s = e.to_string();
+            assert!(
+                s.starts_with("internal error (a bug in windtrain): boom in a worker at ")
+                    && s.contains("common.rs:"),
+                "{s}"
+            );
+            assert!(!s.contains('\n'));
+        }
+    }
+
+    #[test]
+    fn a_command_that_does_not_panic_is_untouched() {
+        let r = catch_internal(|| Err(CliError::input("bad flag")));
+        assert_eq!(r.unwrap_err().exit_code(), 2);
+        assert!(catch_internal(|| Ok(())).is_ok());
     }
 }

@@ -292,14 +292,54 @@ fn run_static(a: StaticArgs) -> CliResult {
     a.common.report(&summary, &text)
 }
 
-/// The rotor torque of an OpenFAST output file (RotTorq or LSShftTq, in N m) on its time column.
-fn openfast_torque(path: &Path) -> Result<TorqueSeries, CliError> {
+/// The rotor torque of an OpenFAST output file (RotTorq or LSShftTq, in N m) on its time column,
+/// and the mean of its rotor speed (RotSpeed, rpm) if it has one.
+fn openfast_torque(path: &Path) -> Result<(TorqueSeries, Option<f64>), CliError> {
     let f = windtrain_study::openfast_out::read(path).map_err(CliError::input)?;
     let (_, torque_n_m) = f.rotor_torque_n_m().map_err(CliError::input)?;
-    Ok(TorqueSeries {
+    let rpm = f
+        .rotor_speed_rpm()
+        .ok()
+        .filter(|v| !v.is_empty())
+        .map(|v| v.iter().sum::<f64>() / v.len() as f64);
+    let series = TorqueSeries {
         time_s: f.time_s,
         torque_n_m,
-    })
+    };
+    Ok((series, rpm))
+}
+
+/// `--torque-from`: the record fitted to the run (re-based to its first sample, refused when too
+/// short or a single sample: [`windtrain_study::pipeline::fit_external_torque`]); the carrier
+/// turns at the record's mean RotSpeed when it has one. Returns the series and what to state in
+/// the summary (with the warnings to print and record).
+fn torque_from_record(
+    path: &Path,
+    cfg: &mut GearCommandConfig,
+) -> Result<(TorqueSeries, serde_json::Value, Vec<String>), CliError> {
+    let (mut s, rpm) = openfast_torque(path)?;
+    let name = path.display().to_string();
+    if let Some(rpm) = rpm {
+        cfg.gearbox.carrier_speed_rpm = rpm;
+        cfg.validate().map_err(|e| {
+            CliError::input(format!(
+                "{name}: the mean RotSpeed {rpm} rpm as carrier speed: {e}"
+            ))
+        })?;
+    }
+    let fit = windtrain_study::pipeline::fit_external_torque(
+        &mut s,
+        cfg.gear_solver.duration_s,
+        cfg.gearbox.nominal_carrier_torque_n_m(),
+        &name,
+    )?;
+    let record = serde_json::json!({
+        "file": name,
+        "time_shift_s": fit.shift_s,
+        "carrier_speed_rpm": cfg.gearbox.carrier_speed_rpm,
+        "carrier_speed_from": if rpm.is_some() { "mean of RotSpeed" } else { "gearbox.carrier_speed_rpm" },
+    });
+    Ok((s, record, fit.warnings))
 }
 
 /// Read a two-column CSV (time s, torque N m); a non-numeric first line is a header.
@@ -405,9 +445,15 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
         cfg.gear_solver.step_s = a.step_s;
     }
     cfg.validate()?;
-    let model = build(&cfg.gearbox, &a.common)?;
+    let mut record = serde_json::Value::Null;
+    let mut record_warnings = Vec::new();
     let torque = match (&a.torque_from, &a.torque, a.torque_n_m) {
-        (Some(p), _, _) => openfast_torque(p)?,
+        (Some(p), _, _) => {
+            let (s, r, w) = torque_from_record(p, &mut cfg)?;
+            a.common.warn(&w);
+            (record, record_warnings) = (r, w);
+            s
+        }
         (None, Some(p), _) => {
             let s = read_torque_csv(p)?;
             covers_run(&s, cfg.gear_solver.duration_s, p)?;
@@ -416,6 +462,7 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
         (None, None, Some(t)) => TorqueSeries::constant(t),
         (None, None, None) => TorqueSeries::constant(cfg.gearbox.nominal_carrier_torque_n_m()),
     };
+    let model = build(&cfg.gearbox, &a.common)?;
     // Checked and locked before the run; the record covers the configuration and the torque.
     let what =
         serde_json::json!({"config": &cfg, "torque": &torque.torque_n_m, "time": &torque.time_s});
@@ -461,7 +508,7 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
         &run.time_s,
         &run.bearing_force_n,
     )?;
-    let summary = serde_json::json!({
+    let mut summary = serde_json::json!({
         "global": run.global,
         "peak_to_peak": run.peak_to_peak,
         "load_sharing": run.load_sharing,
@@ -476,9 +523,12 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
         "output_rate_hz": sim.output_rate_hz,
         "wall_time_s": wall,
         "files": ["mesh_forces.csv", "load_sharing.csv", "displacements.csv", "bearing_forces.csv"],
-        "warnings": model.warnings,
+        "warnings": model.warnings.iter().chain(&record_warnings).collect::<Vec<_>>(),
         "config": cfg,
     });
+    if !record.is_null() {
+        summary["torque_record"] = record;
+    }
     windtrain_study::timeseries::write_json(&a.out.join("summary.json"), &summary)?;
     dir.finish(&[
         "mesh_forces.csv",

@@ -74,7 +74,7 @@ where
             return u8::try_from(e.exit_code()).unwrap_or(2);
         }
     };
-    let result = match cli.command {
+    let result = common::catch_internal(|| match cli.command {
         Command::Config(a) => config::run(a),
         Command::Wind(a) => wind::run(a),
         Command::Rotor(a) => aero::run_rotor(a),
@@ -84,7 +84,7 @@ where
         Command::Paper(a) => study::paper(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Campaign(a) => campaign::run(a),
-    };
+    });
     match result {
         Ok(()) => 0,
         Err(e) => {

@@ -30,6 +30,18 @@ pub fn process_alive(pid: u32) -> bool {
     proc.join(pid.to_string()).exists()
 }
 
+/// The soft address-space limit of this process in bytes (`ulimit -v`, Linux: "Max address
+/// space" of `/proc/self/limits`); `None` when unlimited or unknown.
+pub fn address_space_limit_bytes() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/self/limits").ok()?;
+    let line = text.lines().find(|l| l.starts_with("Max address space"))?;
+    let soft = line
+        .trim_start_matches("Max address space")
+        .split_whitespace()
+        .next()?;
+    soft.parse::<f64>().ok()
+}
+
 /// The process id in a partial file name `.NAME.partial-PID`, if `file_name` is one.
 pub fn partial_pid(file_name: &str) -> Option<u32> {
     file_name
@@ -179,6 +191,15 @@ mod tests {
         assert_eq!(e.to_string(), "disk full");
         assert_eq!(std::fs::read(&p).unwrap(), b"old");
         assert!(!partial_path(&p).exists());
+    }
+
+    /// The limit is read from the same file `ulimit -v` sets; this test process has none unless
+    /// its shell set one, so both answers are checked for plausibility only.
+    #[test]
+    fn the_address_space_limit_is_read_or_absent() {
+        if let Some(b) = address_space_limit_bytes() {
+            assert!(b >= 1048576.0, "{b}");
+        }
     }
 
     #[test]

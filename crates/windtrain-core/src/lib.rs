@@ -9,11 +9,13 @@
 //! - [`threads`]: running a computation on a rayon pool of a chosen size, and the one bound on a
 //!   thread count that the command line and the Python module share.
 //! - [`fsio`]: whole files only (temporary name, then rename).
+//! - [`alloc`]: large output buffers reserved up front, a refusal as an error.
 //! - [`inflow`]: the [`Inflow`] contract between a wind field and the rotor (velocity at a point
 //!   and time), so that the wind and aerodynamics stages are siblings that the study wires.
 //! - [`error_kind`]: [`ErrorKind`], the classification of every stage error that the front ends
 //!   map to exit codes and exception classes.
 
+pub mod alloc;
 pub mod config;
 pub mod error_kind;
 pub mod fsio;

@@ -27,7 +27,7 @@
 
 use nalgebra::{DMatrix, Schur};
 use serde::Serialize;
-use windtrain_core::Progress;
+use windtrain_core::{ConfigError, Progress};
 
 use crate::GearError;
 use crate::config::GearSimConfig;
@@ -331,6 +331,22 @@ pub struct FullRecorder {
     /// Bearing and support forces, `[bearing][sample]`, N (ring torsion N m).
     pub bearing_force_n: Vec<Vec<f64>>,
     supports: Vec<usize>,
+    /// Why the buffers could not be reserved (the allocator refused them), if so.
+    refused: Option<ConfigError>,
+}
+
+/// `k` empty channels with room for `samples` values each, reserved with `try_reserve_exact`;
+/// a refusal is an error naming the gear series and the fields that size it.
+fn try_channels(k: usize, samples: usize) -> Result<Vec<Vec<f64>>, ConfigError> {
+    (0..k)
+        .map(|_| {
+            windtrain_core::alloc::try_with_capacity(
+                samples,
+                "the gear time series",
+                &["gear_solver.duration_s", "gear_solver.output_rate_hz"],
+            )
+        })
+        .collect()
 }
 
 /// Grounded supports: every DOF with a diagonal stiffness.
@@ -344,16 +360,21 @@ impl Recorder for FullRecorder {
     fn start(&mut self, model: &GearModel, samples: usize) {
         self.supports = grounded(model);
         let nb = model.bearing.len() + self.supports.len();
-        let buf =
-            |k: usize| -> Vec<Vec<f64>> { (0..k).map(|_| Vec::with_capacity(samples)).collect() };
-        self.time_s = Vec::with_capacity(samples);
-        self.displacement = buf(model.dofs());
-        self.mesh_force_n = buf(model.meshes.len());
-        self.sl = buf(model.meshes.len());
-        self.bearing_force_n = buf(nb);
+        let reserved = (|| -> Result<(), ConfigError> {
+            self.time_s = try_channels(1, samples)?.pop().unwrap_or_default();
+            self.displacement = try_channels(model.dofs(), samples)?;
+            self.mesh_force_n = try_channels(model.meshes.len(), samples)?;
+            self.sl = try_channels(model.meshes.len(), samples)?;
+            self.bearing_force_n = try_channels(nb, samples)?;
+            Ok(())
+        })();
+        self.refused = reserved.err();
     }
 
     fn record(&mut self, model: &GearModel, s: &Sample<'_>) {
+        if self.refused.is_some() {
+            return; // no buffers: `simulate` reports the refusal after the march
+        }
         let (q, v) = (s.displacement, s.velocity);
         self.time_s.push(s.time_s);
         for (o, x) in self.displacement.iter_mut().zip(q) {
@@ -785,6 +806,9 @@ pub fn simulate_from(
 ) -> Result<GearRun, GearError> {
     let mut rec = FullRecorder::default();
     let it = integrate(model, torque, sim, progress, initial, &mut rec)?;
+    if let Some(e) = rec.refused.take() {
+        return Err(GearError::Config(e));
+    }
     let (load_sharing, planet_sharing) = it.load_sharing(model, sim)?;
     let lay = &model.layout;
     let dof_names = lay.dof_names();

@@ -70,6 +70,85 @@ pub struct GearSeries {
     /// Whole-planet sharing, helix split and K_gamma over the same steps.
     #[serde(default)]
     pub planet_sharing: PlanetSharing,
+    /// Time of the torque record's first sample, s, when it started after t = 0 and was re-based
+    /// to drive the gear from it (see [`fit_external_torque`]); 0 (and absent) otherwise.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub torque_time_shift_s: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// Ratio of a torque record's peak to the gearbox's nominal carrier torque above which
+/// [`fit_external_torque`] warns.
+pub const TORQUE_WARN_RATIO: f64 = 3.0;
+
+/// How [`fit_external_torque`] fitted a torque record to a gear run.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TorqueFit {
+    /// Time of the record's first sample, s, subtracted from every time (0: none).
+    pub shift_s: f64,
+    /// What the reader should know: the re-base, a torque far above the nominal.
+    pub warnings: Vec<String>,
+}
+
+/// The rule for a torque record from outside the run (an OpenFAST output, a series given in
+/// Python), so that no sample is held in silence: at least two samples, strictly increasing
+/// times; a record that starts after t = 0 (OpenFAST writes its output after a transient) is
+/// re-based so that its first sample is t = 0, and says so; the (re-based) record must reach
+/// `duration_s` (slack: 1 ms plus half its last step, the interpolation's own resolution), else
+/// an error naming `name` and both time spans. A peak torque above [`TORQUE_WARN_RATIO`] times
+/// `nominal_n_m` (the gearbox's nominal carrier torque, N m) is a warning.
+pub fn fit_external_torque(
+    series: &mut windtrain_gear::TorqueSeries,
+    duration_s: f64,
+    nominal_n_m: f64,
+    name: &str,
+) -> Result<TorqueFit, StudyError> {
+    let n = series.time_s.len();
+    if n < 2 {
+        return Err(StudyError::Data(format!(
+            "{name}: {n} torque sample(s); a record needs at least two to cover a run of \
+             {duration_s} s"
+        )));
+    }
+    series
+        .check()
+        .map_err(|e| StudyError::Data(format!("{name}: {e}")))?;
+    let t = &mut series.time_s;
+    let (t0, t1) = (t[0], t[n - 1]);
+    let mut fit = TorqueFit::default();
+    if t0 > 0.0 {
+        for v in t.iter_mut() {
+            *v -= t0;
+        }
+        fit.shift_s = t0;
+        fit.warnings.push(format!(
+            "{name}: the record starts at {t0} s; the gear is driven from its first sample, \
+             re-based to t = 0 (record time = run time + {t0} s)"
+        ));
+    }
+    let end = t[n - 1];
+    let slack = 1e-3 + 0.5 * (t[n - 1] - t[n - 2]);
+    if end < duration_s - slack {
+        return Err(StudyError::Data(format!(
+            "{name}: the torque record covers {t0} .. {t1} s ({end} s) but the run needs \
+             0 .. {duration_s} s"
+        )));
+    }
+    let peak = series
+        .torque_n_m
+        .iter()
+        .fold(0.0_f64, |m, q| m.max(q.abs()));
+    if nominal_n_m > 0.0 && peak > TORQUE_WARN_RATIO * nominal_n_m {
+        fit.warnings.push(format!(
+            "{name}: peak torque {peak:.4e} N m is {:.1} x the gearbox's nominal carrier \
+             torque {nominal_n_m:.4e} N m",
+            peak / nominal_n_m
+        ));
+    }
+    Ok(fit)
 }
 
 /// Wall time of each stage, s.
@@ -223,18 +302,29 @@ pub fn gear_stage(
 ) -> Result<GearSeries, StudyError> {
     let cfg = scenario.stage_configs()?;
     let model = windtrain_gear::GearModel::new(&cfg.gearbox)?;
-    let torque = windtrain_gear::TorqueSeries {
+    let mut torque = windtrain_gear::TorqueSeries {
         time_s: aero.time_s.clone(),
         torque_n_m: aero.hub_torque_n_m.clone(),
     };
+    // A series from outside (Python's gear_stage, sweep(aero=...)) may start late or end early.
+    let fit = fit_external_torque(
+        &mut torque,
+        cfg.gear_solver.duration_s,
+        cfg.gearbox.nominal_carrier_torque_n_m(),
+        "aero series",
+    )?;
     let mut rec = SeriesRecorder::default();
     let it =
         windtrain_gear::integrate(&model, &torque, &cfg.gear_solver, progress, None, &mut rec)?;
+    if let Some(e) = rec.refused.take() {
+        return Err(e.into());
+    }
     let (load_sharing, planet_sharing) = it.load_sharing(&model, &cfg.gear_solver)?;
     let mut g = rec.series;
     g.step_s = it.step_s;
     g.load_sharing = load_sharing;
     g.planet_sharing = planet_sharing;
+    g.torque_time_shift_s = fit.shift_s;
     Ok(g)
 }
 
@@ -265,29 +355,53 @@ const DISPLACEMENTS: [(
 struct SeriesRecorder {
     series: GearSeries,
     dofs: Vec<usize>,
+    /// Why the buffers could not be reserved (the allocator refused them), if so.
+    refused: Option<windtrain_core::ConfigError>,
+}
+
+/// An empty channel with room for `samples` values, reserved with `try_reserve_exact`.
+fn try_channel(samples: usize) -> Result<Vec<f64>, windtrain_core::ConfigError> {
+    windtrain_core::alloc::try_with_capacity(
+        samples,
+        "the gear time series",
+        &["simulation.duration_s", "gear_solver.output_rate_hz"],
+    )
 }
 
 impl windtrain_gear::Recorder for SeriesRecorder {
     fn start(&mut self, model: &windtrain_gear::GearModel, samples: usize) {
         let n = model.layout.planets;
-        let lr = || LeftRight {
-            left: (0..n).map(|_| Vec::with_capacity(samples)).collect(),
-            right: (0..n).map(|_| Vec::with_capacity(samples)).collect(),
+        let side = || {
+            (0..n)
+                .map(|_| try_channel(samples))
+                .collect::<Result<Vec<_>, _>>()
+        };
+        let lr = || -> Result<LeftRight, windtrain_core::ConfigError> {
+            Ok(LeftRight {
+                left: side()?,
+                right: side()?,
+            })
         };
         let g = &mut self.series;
-        g.time_s = Vec::with_capacity(samples);
-        g.sun_planet_force_n = lr();
-        g.ring_planet_force_n = lr();
-        g.sl_sun_planet = lr();
-        g.sl_ring_planet = lr();
-        g.displacements = DISPLACEMENTS
-            .iter()
-            .map(|(_, _, _, name, unit)| Channel {
-                name: name.to_string(),
-                unit: unit.to_string(),
-                values: Vec::with_capacity(samples),
-            })
-            .collect();
+        let reserved = (|| -> Result<(), windtrain_core::ConfigError> {
+            g.time_s = try_channel(samples)?;
+            g.sun_planet_force_n = lr()?;
+            g.ring_planet_force_n = lr()?;
+            g.sl_sun_planet = lr()?;
+            g.sl_ring_planet = lr()?;
+            g.displacements = DISPLACEMENTS
+                .iter()
+                .map(|(_, _, _, name, unit)| {
+                    Ok(Channel {
+                        name: name.to_string(),
+                        unit: unit.to_string(),
+                        values: try_channel(samples)?,
+                    })
+                })
+                .collect::<Result<_, windtrain_core::ConfigError>>()?;
+            Ok(())
+        })();
+        self.refused = reserved.err();
         self.dofs = DISPLACEMENTS
             .iter()
             .map(|(m, s, off, _, _)| model.layout.central(*m, *s) + off)
@@ -296,6 +410,9 @@ impl windtrain_gear::Recorder for SeriesRecorder {
 
     fn record(&mut self, model: &windtrain_gear::GearModel, s: &windtrain_gear::Sample<'_>) {
         use windtrain_gear::{MeshKind, Side};
+        if self.refused.is_some() {
+            return; // no buffers: `gear_stage` reports the refusal after the march
+        }
         let lay = &model.layout;
         let g = &mut self.series;
         g.time_s.push(s.time_s);

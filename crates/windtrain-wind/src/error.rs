@@ -13,14 +13,18 @@ pub enum WindError {
     Cancelled(#[from] Cancelled),
     /// The field would need more memory than allowed.
     #[error(
-        "the wind field needs about {estimate_mib:.0} MiB but only {limit_mib:.0} MiB are allowed; \
+        "the wind field needs about {estimate_mib:.0} MiB, {why}; \
          reduce grid_ny/grid_nz or duration_s, increase dt_s, or raise memory_limit_mib"
     )]
     TooLarge {
         /// Peak memory estimate, MiB.
         estimate_mib: f64,
-        /// Limit, MiB.
+        /// Limit, MiB: the smaller of `memory_limit_mib` (else the available memory) and the
+        /// address-space limit.
         limit_mib: f64,
+        /// Which limit was hit, e.g. `but only 586 MiB are allowed (the address-space limit,
+        /// ulimit -v)`, or the buffer the allocator refused.
+        why: String,
     },
     /// A numerical step failed (a factorisation that could not be repaired, an FFT length error).
     #[error("wind synthesis failed: {0}")]

@@ -93,29 +93,90 @@ pub fn memory_estimate_bytes(cfg: &WindConfig, threads: usize) -> f64 {
     baseline + output + spectral + fft_temp + threads as f64 * per_thread
 }
 
-/// A vector of `n` copies of `value`, or `TooLarge` when the allocator refuses it (a raised
-/// `memory_limit_mib` must turn into an error, not an allocation abort).
-fn try_filled<T: Clone>(n: usize, value: T, est: f64, limit: f64) -> Result<Vec<T>, WindError> {
+/// A vector of `n` copies of `value`, or `TooLarge` naming the buffer (`what`) when the
+/// allocator refuses it (under `ulimit -v`, or a raised `memory_limit_mib`): an error, not an
+/// allocation abort.
+fn try_filled<T: Clone>(
+    n: usize,
+    value: T,
+    est: f64,
+    limit: &MemoryLimit,
+    what: &str,
+) -> Result<Vec<T>, WindError> {
     let mut v = Vec::new();
-    v.try_reserve_exact(n).map_err(|_| WindError::TooLarge {
-        estimate_mib: est / 1048576.0,
-        limit_mib: limit / 1048576.0,
+    v.try_reserve_exact(n).map_err(|_| {
+        let mib = (n * std::mem::size_of::<T>()) as f64 / 1048576.0;
+        WindError::TooLarge {
+            estimate_mib: est / 1048576.0,
+            limit_mib: limit.bytes / 1048576.0,
+            why: format!(
+                "and the allocator refused the {mib:.0} MiB of the {what} under a limit of \
+                 {:.0} MiB ({})",
+                limit.bytes / 1048576.0,
+                limit.source
+            ),
+        }
     })?;
     v.resize(n, value);
     Ok(v)
 }
 
-fn memory_limit_bytes(cfg: &WindConfig) -> f64 {
-    if cfg.memory_limit_mib > 0.0 {
-        return cfg.memory_limit_mib * 1048576.0;
+/// The memory a field may take and where the figure comes from.
+struct MemoryLimit {
+    bytes: f64,
+    source: &'static str,
+}
+
+impl MemoryLimit {
+    /// The refusal of an estimate above the limit.
+    fn refuse(&self, est: f64) -> WindError {
+        WindError::TooLarge {
+            estimate_mib: est / 1048576.0,
+            limit_mib: self.bytes / 1048576.0,
+            why: format!(
+                "but only {:.0} MiB are allowed ({})",
+                self.bytes / 1048576.0,
+                self.source
+            ),
+        }
     }
-    let avail = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
-        s.lines()
-            .find(|l| l.starts_with("MemAvailable:"))
-            .and_then(|l| l.split_whitespace().nth(1))
-            .and_then(|v| v.parse::<f64>().ok())
-    });
-    avail.map(|kib| kib * 1024.0).unwrap_or(8.0 * 1073741824.0)
+}
+
+/// `memory_limit_mib` if set, else the available memory, and in both cases no more than the
+/// process's address-space limit (`ulimit -v`), which the allocator enforces whatever the rest.
+fn memory_limit_bytes(cfg: &WindConfig) -> MemoryLimit {
+    let mut limit = if cfg.memory_limit_mib > 0.0 {
+        MemoryLimit {
+            bytes: cfg.memory_limit_mib * 1048576.0,
+            source: "memory_limit_mib",
+        }
+    } else {
+        let avail = std::fs::read_to_string("/proc/meminfo").ok().and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("MemAvailable:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|v| v.parse::<f64>().ok())
+        });
+        match avail {
+            Some(kib) => MemoryLimit {
+                bytes: kib * 1024.0,
+                source: "the available memory, MemAvailable",
+            },
+            None => MemoryLimit {
+                bytes: 8.0 * 1073741824.0,
+                source: "an assumed 8 GiB",
+            },
+        }
+    };
+    if let Some(rl) = windtrain_core::fsio::address_space_limit_bytes()
+        && rl < limit.bytes
+    {
+        limit = MemoryLimit {
+            bytes: rl,
+            source: "the address-space limit, ulimit -v",
+        };
+    }
+    limit
 }
 
 /// Seed bytes of the ChaCha generator: the user seed plus a tag for this crate.
@@ -563,11 +624,8 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
     let est = memory_estimate_bytes(cfg, threads);
     let limit = memory_limit_bytes(cfg);
     report.memory_estimate_mib = est / 1048576.0;
-    if est > limit {
-        return Err(WindError::TooLarge {
-            estimate_mib: est / 1048576.0,
-            limit_mib: limit / 1048576.0,
-        });
+    if est > limit.bytes {
+        return Err(limit.refuse(est));
     }
     let (ny, nz, nt) = (grid.ny(), grid.nz(), grid.nt);
     let n = ny * nz;
@@ -599,7 +657,13 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
 
     progress.add_total(kmax as u64 + 3);
     let t0 = Instant::now();
-    let mut spec = try_filled(3 * na * kmax, Complex32::new(0.0, 0.0), est, limit)?;
+    let mut spec = try_filled(
+        3 * na * kmax,
+        Complex32::new(0.0, 0.0),
+        est,
+        &limit,
+        "spectral buffer",
+    )?;
     let infos: Vec<FreqInfo> = spec
         .par_chunks_mut(3 * na)
         .enumerate()
@@ -616,10 +680,10 @@ pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, Wind
     report.spectral_s = t0.elapsed().as_secs_f64();
 
     let t1 = Instant::now();
-    let mut data = try_filled(3 * nt * n, 0.0_f32, est, limit)?;
+    let mut data = try_filled(3 * nt * n, 0.0_f32, est, &limit, "field samples")?;
     let ifft = RealFftPlanner::<f64>::new().plan_fft_inverse(nt);
-    let mut series = try_filled(na * nt, 0.0_f32, est, limit)?;
-    let mut extra_data = try_filled(3 * nt * nx, 0.0_f32, est, limit)?;
+    let mut series = try_filled(na * nt, 0.0_f32, est, &limit, "time-series buffer")?;
+    let mut extra_data = try_filled(3 * nt * nx, 0.0_f32, est, &limit, "extra-point samples")?;
     for c in 0..3 {
         progress.check()?;
         series.par_chunks_mut(nt).enumerate().try_for_each(

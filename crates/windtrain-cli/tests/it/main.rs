@@ -13,6 +13,7 @@ mod fault_injection;
 mod frontends_cli;
 mod gear_cli;
 mod probes_cli;
+mod process_folder;
 mod relative_paths;
 mod study_cli;
 mod wind_cli;
