@@ -444,6 +444,12 @@ impl TurbineData {
                     generator_efficiency: f,
                     rated_power_w: g,
                     rated_rotor_speed_rpm: h,
+                    // not pickled: a restored turbine has a rigid shaft and the default
+                    // controller file
+                    torsional_stiffness_n_m_per_rad: None,
+                    torsional_damping_n_m_s_per_rad: 0.0,
+                    generator_dof: true,
+                    controller_file: None,
                 })
             }
         };

@@ -52,6 +52,12 @@ pub struct DrivetrainConfig {
     pub rated_power_w: Option<f64>,
     /// Rated rotor speed, rpm.
     pub rated_rotor_speed_rpm: Option<f64>,
+    /// Drivetrain torsional spring referred to the low-speed shaft (ElastoDyn `DTTorSpr`),
+    /// N m/rad; `0` makes the shaft rigid (ElastoDyn `DrTrDOF = False`). Optional: absent keeps
+    /// the turbine's (rigid for a turbine without one).
+    pub torsional_stiffness_n_m_per_rad: Option<f64>,
+    /// Drivetrain torsional damper (ElastoDyn `DTTorDmp`), N m s/rad.
+    pub torsional_damping_n_m_s_per_rad: Option<f64>,
 }
 
 impl DrivetrainConfig {
@@ -83,6 +89,10 @@ impl DrivetrainConfig {
                 generator_efficiency: 0.0,
                 rated_power_w: 0.0,
                 rated_rotor_speed_rpm: 0.0,
+                torsional_stiffness_n_m_per_rad: None,
+                torsional_damping_n_m_s_per_rad: 0.0,
+                generator_dof: true,
+                controller_file: None,
             },
         };
         let set = |x: &mut f64, o: Option<f64>| {
@@ -97,6 +107,13 @@ impl DrivetrainConfig {
         set(&mut d.generator_efficiency, self.generator_efficiency);
         set(&mut d.rated_power_w, self.rated_power_w);
         set(&mut d.rated_rotor_speed_rpm, self.rated_rotor_speed_rpm);
+        if let Some(k) = self.torsional_stiffness_n_m_per_rad {
+            d.torsional_stiffness_n_m_per_rad = (k != 0.0).then_some(k);
+        }
+        set(
+            &mut d.torsional_damping_n_m_s_per_rad,
+            self.torsional_damping_n_m_s_per_rad,
+        );
         d.validate()?;
         Ok(Some(d))
     }

@@ -13,7 +13,8 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::{AeroError, BemSwitches, Blade, Polar, Turbine};
+use crate::discon::Discon;
+use crate::{AeroError, BemSwitches, Blade, Drivetrain, Polar, Turbine};
 
 /// Nodes closer than this to the tip radius are treated as the tip node, m.
 const TIP_NODE_TOL_M: f64 = 1e-3;
@@ -376,6 +377,225 @@ fn load_aerodyn15(
     Ok((rho, switches, polars, nodes))
 }
 
+/// A flag's value with its line: `(line, value)`; a missing key is an error naming the file.
+fn need_flag(text: &str, key: &str, file: &str) -> Result<bool, AeroError> {
+    need(text, key, file)?;
+    flag(text, key, file, true)
+}
+
+/// A number that must satisfy `ok`, else an error naming the file, the line and `what`.
+fn checked(
+    text: &str,
+    key: &str,
+    file: &str,
+    ok: impl Fn(f64) -> bool,
+    what: &str,
+) -> Result<f64, AeroError> {
+    let v = num(text, key, file)?;
+    if v.is_finite() && ok(v) {
+        Ok(v)
+    } else {
+        let line = find_key(text, key).map_or(0, |(l, _)| l);
+        Err(AeroError::parse(file, line, format!("{key} = {v}: {what}")))
+    }
+}
+
+/// ElastoDyn's blade: mass `BMassDen x AdjBlMs` interpolated linearly at the centres of
+/// `n_nodes` equal elements over `flex_len_m` (ElastoDyn's `BldNodes` discretisation); returns
+/// the mass, kg, and the first and second mass moments about the blade root, kg m and kg m^2.
+fn elastodyn_blade_moments(
+    text: &str,
+    file: &str,
+    n_nodes: usize,
+    flex_len_m: f64,
+) -> Result<[f64; 3], AeroError> {
+    let adj = checked(text, "AdjBlMs", file, |x| x > 0.0, "must be positive")?;
+    let n = checked(
+        text,
+        "NBlInpSt",
+        file,
+        |x| x >= 2.0 && x.fract() == 0.0,
+        "not a count >= 2",
+    )? as usize;
+    let lines: Vec<&str> = text.lines().collect();
+    let head = lines
+        .iter()
+        .position(|l| l.split_whitespace().next() == Some("BlFract"))
+        .ok_or_else(|| AeroError::parse(file, 0, "the BlFract table header not found"))?;
+    let col = lines[head]
+        .split_whitespace()
+        .position(|c| c == "BMassDen")
+        .ok_or_else(|| AeroError::parse(file, head + 1, "no BMassDen column"))?;
+    let mut rows: Vec<(f64, f64)> = Vec::with_capacity(n.min(lines.len()));
+    for i in head + 2..head + 2 + n {
+        let l = lines.get(i).ok_or_else(|| {
+            AeroError::parse(file, i, format!("NBlInpSt = {n} but the table ends early"))
+        })?;
+        let f: Vec<f64> = l
+            .split_whitespace()
+            .map(|w| w.parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| AeroError::parse(file, i + 1, "blade row is not numbers"))?;
+        let (Some(&x), Some(&m)) = (f.first(), f.get(col)) else {
+            return Err(AeroError::parse(file, i + 1, "blade row too short"));
+        };
+        let prev = rows.last().map_or(-1.0, |r| r.0);
+        if !(x.is_finite() && m.is_finite() && m >= 0.0 && x > prev && (0.0..=1.0).contains(&x)) {
+            return Err(AeroError::parse(
+                file,
+                i + 1,
+                "BlFract must rise in [0, 1] and BMassDen be >= 0",
+            ));
+        }
+        rows.push((x, m * adj));
+    }
+    let dr = flex_len_m / n_nodes as f64;
+    let mut out = [0.0; 3];
+    for j in 0..n_nodes {
+        let r = (j as f64 + 0.5) * dr;
+        let x = r / flex_len_m;
+        let k = rows.partition_point(|p| p.0 <= x).clamp(1, rows.len() - 1);
+        let ((x0, m0), (x1, m1)) = (rows[k - 1], rows[k]);
+        let m = (m0 + (m1 - m0) * (x - x0) / (x1 - x0)) * dr;
+        out[0] += m;
+        out[1] += m * r;
+        out[2] += m * r * r;
+    }
+    Ok(out)
+}
+
+/// The drivetrain of an OpenFAST deck: ElastoDyn (`GBRatio`, `GBoxEff`, `GenIner`, `HubIner`,
+/// the blade files' mass for the rotor inertia as ElastoDyn sums it, `DTTorSpr`, `DTTorDmp`,
+/// `DrTrDOF`, `GenDOF`), ServoDyn (`GenEff`, `DLL_InFile`) and the controller file it names
+/// (`VS_RtPwr`, `PC_RefSpd`, checked against `WE_GearboxRatio` and `VS_GenEff`). `Ok(None)` with
+/// the reason when the deck has no ServoDyn or one of these files is absent.
+fn load_drivetrain(
+    fst_path: &Path,
+    fst: &str,
+    ed_path: &Path,
+    ed: &str,
+    read: Reader,
+) -> Result<Result<Drivetrain, String>, AeroError> {
+    let fst_file = fst_path.display().to_string();
+    let ed_file = ed_path.display().to_string();
+    if find_key(fst, "CompServo").is_some_and(|(_, v)| unquote(v) == "0") {
+        return Ok(Err("CompServo = 0 (no ServoDyn)".into()));
+    }
+    let (_, sd) = need(fst, "ServoFile", &fst_file)?;
+    let sd_path = rel(fst_path, sd);
+    let absent = |p: &Path, e: AeroError| match e {
+        AeroError::Io { message, .. } => Ok(Err(format!("{} not read: {message}", p.display()))),
+        e => Err(e),
+    };
+    let sd_text = match read(&sd_path) {
+        Ok(t) => t,
+        Err(e) => return absent(&sd_path, e),
+    };
+    let sd_file = sd_path.display().to_string();
+    let n_blades = num(ed, "NumBl", &ed_file)? as usize;
+    let nonneg = |x: f64| x >= 0.0;
+    let tip = num(ed, "TipRad", &ed_file)?;
+    let hub = num(ed, "HubRad", &ed_file)?;
+    let nodes = checked(
+        ed,
+        "BldNodes",
+        &ed_file,
+        |x| x >= 1.0 && x.fract() == 0.0,
+        "not a count",
+    )?;
+    let mut rotor = checked(ed, "HubIner", &ed_file, nonneg, "must be >= 0 kg m^2")?;
+    for b in 1..=n_blades {
+        let (_, bf) = need(ed, &format!("BldFile({b})"), &ed_file)?;
+        let bp = rel(ed_path, bf);
+        let text = match read(&bp) {
+            Ok(t) => t,
+            Err(e) => return absent(&bp, e),
+        };
+        let [m, first, second] =
+            elastodyn_blade_moments(&text, &bp.display().to_string(), nodes as usize, tip - hub)?;
+        let tip_mass = checked(
+            ed,
+            &format!("TipMass({b})"),
+            &ed_file,
+            nonneg,
+            "must be >= 0 kg",
+        )?;
+        let (m, first, second) = (
+            m + tip_mass,
+            first + tip_mass * (tip - hub),
+            second + tip_mass * (tip - hub).powi(2),
+        );
+        let cone = num(ed, &format!("PreCone({b})"), &ed_file)?.to_radians();
+        // about the shaft: sum m (HubRad + r)^2 cos^2(PreCone)
+        rotor += (second + hub * (2.0 * first + hub * m)) * cone.cos().powi(2);
+    }
+    let ratio = checked(ed, "GBRatio", &ed_file, |x| x >= 1.0, "must be >= 1")?;
+    let gb_eff = checked(
+        ed,
+        "GBoxEff",
+        &ed_file,
+        |x| x > 50.0 && x <= 100.0,
+        "must be in (50, 100] %",
+    )?;
+    let gen_iner = checked(ed, "GenIner", &ed_file, nonneg, "must be >= 0 kg m^2")?;
+    let spring = checked(ed, "DTTorSpr", &ed_file, nonneg, "must be >= 0 N m/rad")?;
+    let damper = checked(ed, "DTTorDmp", &ed_file, nonneg, "must be >= 0 N m s/rad")?;
+    let dof = need_flag(ed, "DrTrDOF", &ed_file)?;
+    if dof && spring <= 0.0 {
+        let line = find_key(ed, "DTTorSpr").map_or(0, |(l, _)| l);
+        return Err(AeroError::parse(
+            &ed_file,
+            line,
+            "DTTorSpr must be positive with DrTrDOF = True",
+        ));
+    }
+    let gen_dof = need_flag(ed, "GenDOF", &ed_file)?;
+    let gen_eff = checked(
+        &sd_text,
+        "GenEff",
+        &sd_file,
+        |x| x > 50.0 && x <= 100.0,
+        "must be in (50, 100] %",
+    )?;
+    let (_, dll) = need(&sd_text, "DLL_InFile", &sd_file)?;
+    let dp = rel(&sd_path, dll);
+    let d_text = match read(&dp) {
+        Ok(t) => t,
+        Err(e) => return absent(&dp, e),
+    };
+    let d_file = dp.display().to_string();
+    let discon = Discon::parse(&d_text, &d_file)?;
+    let agree = |key: &str, deck: f64, what: &str| -> Result<(), AeroError> {
+        match discon.number(key) {
+            Ok(v) if (v - deck).abs() > 1e-9 * deck.abs() => Err(AeroError::parse(
+                &d_file,
+                discon.line(key),
+                format!("{key} = {v} contradicts {what} = {deck}"),
+            )),
+            _ => Ok(()),
+        }
+    };
+    agree("WE_GearboxRatio", ratio, &format!("GBRatio of {ed_file}"))?;
+    agree("VS_GenEff", gen_eff, &format!("GenEff of {sd_file}"))?;
+    let ref_spd = discon.number("PC_RefSpd")?;
+    let d = Drivetrain {
+        rotor_inertia_kg_m2: rotor,
+        generator_inertia_kg_m2: gen_iner,
+        gearbox_ratio: ratio,
+        gearbox_efficiency: gb_eff / 100.0,
+        generator_efficiency: gen_eff / 100.0,
+        rated_power_w: discon.number("VS_RtPwr")?,
+        rated_rotor_speed_rpm: ref_spd / ratio * 30.0 / std::f64::consts::PI,
+        torsional_stiffness_n_m_per_rad: dof.then_some(spring),
+        torsional_damping_n_m_s_per_rad: if dof { damper } else { 0.0 },
+        generator_dof: gen_dof,
+        controller_file: Some(d_file.clone()),
+    };
+    d.validate()
+        .map_err(|e| AeroError::parse(&ed_file, 0, e.to_string()))?;
+    Ok(Ok(d))
+}
+
 /// Load an OpenFAST deck: the `.fst` file followed to its ElastoDyn (blade count, radii, cone,
 /// tilt, overhang, hub height, rotor speed, pitch) and AeroDyn15 files.
 fn load_fst_with(path: &Path, read: Reader) -> Result<Turbine, AeroError> {
@@ -421,12 +641,16 @@ fn load_fst_with(path: &Path, read: Reader) -> Result<Turbine, AeroError> {
     let pitch = g("BlPitch(1)")?;
     let (rho, switches, polars, nodes) = load_aerodyn15(&rel(path, ad), read)?;
     let blade = blade_from_nodes(&nodes, polars, hub, tip).map_err(in_file(&file))?;
+    let (drivetrain, provenance) = match load_drivetrain(path, &fst, &ed_path, &ed_text, read)? {
+        Ok(d) => (Some(d), format!("OpenFAST deck {file}")),
+        Err(why) => (None, format!("OpenFAST deck {file} (no drivetrain: {why})")),
+    };
     let t = Turbine {
         name: path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default(),
-        provenance: format!("OpenFAST deck {file}"),
+        provenance,
         n_blades: n_blades as usize,
         hub_radius_m: hub,
         tip_radius_m: tip,
@@ -439,7 +663,7 @@ fn load_fst_with(path: &Path, read: Reader) -> Result<Turbine, AeroError> {
         rotor_speed_rpm: if rpm > 0.0 { rpm } else { 12.1 },
         pitch_rad: pitch.to_radians(),
         switches,
-        drivetrain: None,
+        drivetrain,
     };
     t.validate().map_err(in_file(&file))?;
     Ok(t)
@@ -600,6 +824,9 @@ const NREL5MW_FILES: &[(&str, &str)] = embed!(
     "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat",
     "NRELOffshrBsline5MW_Onshore_AeroDyn15.dat",
     "NRELOffshrBsline5MW_AeroDyn_blade.dat",
+    "NRELOffshrBsline5MW_Blade.dat",
+    "NRELOffshrBsline5MW_Onshore_ServoDyn.dat",
+    "DISCON.IN",
     "Airfoils/Cylinder1.dat",
     "Airfoils/Cylinder2.dat",
     "Airfoils/DU40_A17.dat",
@@ -631,7 +858,17 @@ impl Turbine {
         t.provenance = "NREL 5 MW reference rotor, OpenFAST deck from the rosco 2.10.6 wheel \
                         (Examples/Test_Cases/NREL-5MW, Apache-2.0)"
             .into();
-        t.drivetrain = Some(crate::turbine::Drivetrain::nrel5mw());
+        // the deck's drivetrain; its controller file is the embedded DISCON.IN, which
+        // `Discon::nrel5mw` reads (the embedded path is not a file on disk)
+        match t.drivetrain.as_mut() {
+            Some(d) => d.controller_file = None,
+            None => {
+                return Err(AeroError::Turbine(format!(
+                    "the embedded NREL 5 MW deck gave no drivetrain: {}",
+                    t.provenance
+                )));
+            }
+        }
         Ok(t)
     }
 }

@@ -8,6 +8,7 @@
 //! - [`rotor`]: kinematics, integrated loads, steady operating points;
 //! - [`mod@simulate`]: time marching through an [`windtrain_core::Inflow`], optional Oye inflow;
 //! - [`table`]: Cp/Ct/Cq tables over TSR x pitch in ROSCO's format;
+//! - [`drivetrain`]: the two-mass torsional drivetrain of controlled runs (ElastoDyn `DrTrDOF`);
 //! - [`control`]: rotor-speed degree of freedom and controllers (ROSCO-structured variable speed
 //!   and pitch from a `DISCON.IN` ([`discon`]), fixed-speed pitch regulation);
 //! - [`config`]: [`TurbineConfig`] and [`AeroRunConfig`];
@@ -25,6 +26,7 @@ pub mod config;
 pub mod control;
 pub mod design;
 pub mod discon;
+pub mod drivetrain;
 pub mod dynamic_inflow;
 pub mod error;
 pub mod files;
@@ -42,6 +44,7 @@ pub use bem::{
 pub use blade::Blade;
 pub use config::{AeroRunConfig, DeckOverride, DrivetrainConfig, TurbineConfig};
 pub use control::{ControlConfig, ControlMode};
+pub use drivetrain::TorsionalModes;
 pub use error::AeroError;
 pub use inflow_check::check_inflow;
 pub use polar::Polar;

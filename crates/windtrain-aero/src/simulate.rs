@@ -32,9 +32,10 @@ use windtrain_core::Progress;
 use crate::bem::{ElementSolution, RotorConstants, StatusCounts, loads_with_induced_velocity};
 use crate::control::{ControlMode, FixedSpeedController, RoscoController, RoscoParams};
 use crate::discon::Discon;
+use crate::drivetrain::TwoMass;
 use crate::dynamic_inflow::DynamicInflow;
 use crate::rotor::{blade_loads, blank_solution, dot, rotor_axes_yawed};
-use crate::{AeroError, AeroRunConfig, ElementStatus, Turbine};
+use crate::{AeroError, AeroRunConfig, Drivetrain, ElementStatus, Turbine};
 use windtrain_core::Validate;
 
 /// Largest number of no-valid-phi events kept in detail (all are counted).
@@ -104,8 +105,16 @@ pub struct AeroTimeSeries {
     pub rotor_wind_speed_m_s: Vec<f64>,
     /// Generator torque on the high-speed shaft, N m (controlled runs only, else empty).
     pub generator_torque_n_m: Vec<f64>,
-    /// Electrical power `T_gen i Omega eta_gen`, W (controlled runs only, else empty).
+    /// Electrical power `T_gen i Omega_gen eta_gen`, W (controlled runs only, else empty;
+    /// OpenFAST `GenPwr`).
     pub electrical_power_w: Vec<f64>,
+    /// Generator speed on the high-speed shaft, rad/s (controlled runs only, else empty; OpenFAST
+    /// `GenSpeed`; `i Omega` with a rigid shaft).
+    pub generator_speed_rad_s: Vec<f64>,
+    /// Low-speed-shaft torque between rotor and gearbox, N m (controlled runs only, else empty;
+    /// OpenFAST `RotTorq` = `LSShftTq`): the spring and damper torque `K q + C dq/dt` of the
+    /// two-mass drivetrain, `T_aero - J_r dOmega/dt` with a rigid shaft ([`crate::drivetrain`]).
+    pub shaft_torque_n_m: Vec<f64>,
     /// Aerodynamic torque on the low-speed shaft about the rotor axis, N m (positive driving).
     pub hub_torque_n_m: Vec<f64>,
     /// Rotor thrust along the rotor axis, N (positive downwind).
@@ -173,6 +182,8 @@ impl AeroTimeSeries {
             rotor_wind_speed_m_s: Vec::with_capacity(n_steps),
             generator_torque_n_m: Vec::new(),
             electrical_power_w: Vec::new(),
+            generator_speed_rad_s: Vec::new(),
+            shaft_torque_n_m: Vec::new(),
             hub_torque_n_m: Vec::with_capacity(n_steps),
             rotor_thrust_n: Vec::with_capacity(n_steps),
             power_w: Vec::with_capacity(n_steps),
@@ -592,13 +603,62 @@ enum Controller {
     FixedSpeed(Box<FixedSpeedController>),
 }
 
+/// The drivetrain of a controlled run: the rigid one-mass model (no `DTTorSpr`) or the two-mass
+/// torsional model ([`crate::drivetrain`]).
+enum Shaft {
+    /// Rigid shaft: the rotor-speed DOF `J dOmega/dt = T_aero - i T_gen eta^-s` (variable speed)
+    /// or the prescribed speed (fixed speed).
+    Rigid,
+    /// Rotor and generator on the torsional spring and damper.
+    Flexible(Box<TwoMass>),
+}
+
+/// The ROSCO parameters of a variable-speed run: `control.discon` as a path, or (`"nrel5mw"`,
+/// the default) the controller file the turbine's deck names, else the shipped NREL 5 MW file.
+fn rosco_params(
+    cc: &crate::control::ControlConfig,
+    d: &Drivetrain,
+) -> Result<Option<RoscoParams>, AeroError> {
+    if cc.mode != ControlMode::VariableSpeed {
+        return Ok(None);
+    }
+    let discon = match (cc.discon.as_str(), &d.controller_file) {
+        ("nrel5mw", Some(f)) => Discon::read(std::path::Path::new(f))?,
+        ("nrel5mw", None) => Discon::nrel5mw()?,
+        (p, _) => Discon::read(std::path::Path::new(p))?,
+    };
+    Ok(Some(RoscoParams::from_discon(&discon)?))
+}
+
+/// The turbine's drivetrain for control mode `mode`, refused when absent or without the
+/// generator degree of freedom a variable-speed run needs.
+fn controlled_drivetrain(turbine: &Turbine, mode: ControlMode) -> Result<Drivetrain, AeroError> {
+    let d = turbine.drivetrain.clone().ok_or_else(|| {
+        AeroError::Turbine(format!(
+            "turbine `{}` has no drivetrain data, which control mode {mode:?} needs; give all of \
+             [turbine.drivetrain]",
+            turbine.name
+        ))
+    })?;
+    if mode == ControlMode::VariableSpeed && !d.generator_dof {
+        return Err(AeroError::Turbine(format!(
+            "turbine `{}` has its generator degree of freedom off (ElastoDyn GenDOF = False: the \
+             rotor speed is fixed), which control mode VariableSpeed contradicts",
+            turbine.name
+        )));
+    }
+    Ok(d)
+}
+
 /// The controlled march. Each step: the rotor is solved at the step's azimuth, speed and pitch;
 /// the controller is called with the measured (unfiltered) generator speed and the rotor-average
-/// wind and returns the generator torque and the pitch command; the rotor speed is advanced by
-/// the explicit Euler step of `J dOmega/dt = T_aero - i T_gen / eta_gb` (the aerodynamic torque is
-/// itself held over the step, so a higher-order update would not add accuracy), the azimuth by
-/// the trapezoid rule `psi += dt (Omega_k + Omega_k+1) / 2`, and the pitch command is applied from
-/// the next step (an ideal actuator behind the controller's rate and angle limits).
+/// wind and returns the generator torque and the pitch command; the drivetrain is advanced with
+/// the aerodynamic and generator torques held over the step. Rigid shaft: the explicit Euler step
+/// of `J dOmega/dt = T_aero - i T_gen eta^-s` (the aerodynamic torque is itself held over the
+/// step, so a higher-order update would not add accuracy) and the azimuth by the trapezoid rule
+/// `psi += dt (Omega_k + Omega_k+1) / 2` (both exact for the held torques); two-mass drivetrain:
+/// its exact propagator ([`crate::drivetrain`]). The pitch command is applied from the next step
+/// (an ideal actuator behind the controller's rate and angle limits).
 fn simulate_controlled(
     turbine: &Turbine,
     inflow: &dyn Inflow,
@@ -606,24 +666,8 @@ fn simulate_controlled(
     progress: &Progress,
 ) -> Result<AeroTimeSeries, AeroError> {
     let cc = &run.control;
-    let d = turbine.drivetrain.clone().ok_or_else(|| {
-        AeroError::Turbine(format!(
-            "turbine `{}` has no drivetrain data, which control mode {:?} needs; give all of \
-             [turbine.drivetrain]",
-            turbine.name, cc.mode
-        ))
-    })?;
-    let rosco = match cc.mode {
-        ControlMode::VariableSpeed => {
-            let discon = if cc.discon == "nrel5mw" {
-                Discon::nrel5mw()?
-            } else {
-                Discon::read(std::path::Path::new(&cc.discon))?
-            };
-            Some(RoscoParams::from_discon(&discon)?)
-        }
-        _ => None,
-    };
+    let d = controlled_drivetrain(turbine, cc.mode)?;
+    let mut rosco = rosco_params(cc, &d)?;
     let n_steps = (run.duration_s / run.dt_s).round() as usize + 1;
     let dt = run.dt_s;
     let mut omega = Turbine::omega_rad_s(
@@ -633,21 +677,32 @@ fn simulate_controlled(
     let mut pitch = cc
         .initial_pitch_deg
         .map_or(turbine.pitch_rad, f64::to_radians);
-    let j = d.lss_inertia_kg_m2();
     let ratio = d.gearbox_ratio;
     let eta = d.gearbox_efficiency * d.generator_efficiency;
+    let variable = cc.mode == ControlMode::VariableSpeed;
     let mut psi = run.initial_azimuth_deg.to_radians();
+    let mut shaft = match d.torsional_stiffness_n_m_per_rad {
+        None => Shaft::Rigid,
+        Some(k) => Shaft::Flexible(Box::new(TwoMass::new(&d, k, variable, omega, psi, dt))),
+    };
     progress.add_total(n_steps as u64);
     let rotor = RotorGeometry::new(turbine, run.yaw_misalignment_rad);
     let mut state = MarchState::new(turbine, inflow.hub_mean_speed_m_s(), dt);
     let mut ts = AeroTimeSeries::with_capacity(turbine.n_blades, n_steps, omega);
-    ts.generator_torque_n_m.reserve_exact(n_steps);
-    ts.electrical_power_w.reserve_exact(n_steps);
+    for v in [
+        &mut ts.generator_torque_n_m,
+        &mut ts.electrical_power_w,
+        &mut ts.generator_speed_rad_s,
+        &mut ts.shaft_torque_n_m,
+    ] {
+        v.reserve_exact(n_steps);
+    }
     let mut rec = run
         .record_elements
         .then(|| ElementRecord::new(turbine, n_steps));
     let mut ctl: Option<Controller> = None;
-    let mut rosco = rosco;
+    // sign of the previous shaft torque of the rigid shaft (ElastoDyn's SgnPrvLSTQ)
+    let mut sign = 1.0;
     for k in 0..n_steps {
         let t = run.start_time_s + k as f64 * dt;
         let loads = solve_rotor(
@@ -665,8 +720,23 @@ fn simulate_controlled(
         )?;
         let t_aero = dot(loads.moment_n_m, rotor.n_axis);
         let wind = loads.rotor_wind_m_s;
-        // generator torque holding the rotor in equilibrium at this step, N m (HSS)
-        let t_eq = t_aero * d.gearbox_efficiency / ratio;
+        if k == 0 {
+            sign = if t_aero < 0.0 { -1.0 } else { 1.0 };
+            if let Shaft::Flexible(s) = &mut shaft {
+                s.preload(t_aero);
+            }
+        }
+        // generator speed referred to the low-speed shaft, rad/s
+        let omega_gen = match &shaft {
+            Shaft::Rigid => omega,
+            Shaft::Flexible(s) => s.generator_rad_s,
+        };
+        // generator torque holding the rotor in equilibrium at this step, N m (HSS); with the
+        // generator held at its speed on a flexible shaft, the torque the shaft transmits
+        let t_eq = match &shaft {
+            Shaft::Flexible(s) if !variable && k > 0 => s.reaction_generator_torque_n_m(),
+            _ => t_aero * d.gearbox_efficiency / ratio,
+        };
         let (t_gen, pitch_next) = match ctl.as_mut() {
             None => {
                 // first step: start the controller in steady state at the initial point
@@ -690,31 +760,39 @@ fn simulate_controlled(
                 });
                 (t_eq.max(0.0), pitch)
             }
-            Some(Controller::Rosco(c)) => c.step(omega * ratio, wind, dt),
-            Some(Controller::FixedSpeed(c)) => (t_eq, c.step(t_aero * omega * eta, dt)),
+            Some(Controller::Rosco(c)) => c.step(omega_gen * ratio, wind, dt),
+            Some(Controller::FixedSpeed(c)) => {
+                let p_el = match &shaft {
+                    Shaft::Rigid => t_aero * omega * eta,
+                    Shaft::Flexible(_) => t_eq * ratio * omega_gen * d.generator_efficiency,
+                };
+                (t_eq, c.step(p_el, dt))
+            }
         };
         let hub_wind = inflow.velocity(0.0, turbine.hub_height_m, t);
         ts.push_step(&rotor, &loads, t, psi, omega, pitch, hub_wind)?;
         ts.generator_torque_n_m.push(t_gen);
         ts.electrical_power_w
-            .push(t_gen * ratio * omega * d.generator_efficiency);
+            .push(t_gen * ratio * omega_gen * d.generator_efficiency);
+        ts.generator_speed_rad_s.push(omega_gen * ratio);
         if let Some(r) = rec.as_mut() {
             r.store(k, &state.sols);
         }
-        if cc.mode == ControlMode::VariableSpeed {
-            let next = omega + dt * (t_aero - ratio * t_gen / d.gearbox_efficiency) / j;
-            if !(next.is_finite() && next > 0.0) {
-                return Err(AeroError::Unstable(format!(
-                    "rotor speed {next} rad/s at t = {t} s (from {omega} rad/s, aerodynamic \
-                     torque {t_aero} N m, generator torque {t_gen} N m); the rotor stopped or \
-                     diverged: try a smaller dt_s or check the controller file"
-                )));
+        let step = StepTorques {
+            t_s: t,
+            t_aero,
+            t_gen,
+            dt,
+        };
+        let t_shaft = match &mut shaft {
+            Shaft::Rigid if variable => step.rigid_variable(&d, &mut sign, &mut omega, &mut psi)?,
+            Shaft::Rigid => {
+                psi = run.initial_azimuth_deg.to_radians() + omega * ((k + 1) as f64 * dt);
+                t_aero
             }
-            psi += dt * 0.5 * (omega + next);
-            omega = next;
-        } else {
-            psi = run.initial_azimuth_deg.to_radians() + omega * ((k + 1) as f64 * dt);
-        }
+            Shaft::Flexible(s) => step.flexible(s, &mut omega, &mut psi)?,
+        };
+        ts.shaft_torque_n_m.push(t_shaft);
         pitch = pitch_next;
         progress.advance(1);
         // Every step: a step is at most a few ms (all blade elements of the largest deck), and
@@ -723,4 +801,67 @@ fn simulate_controlled(
     }
     ts.elements = rec;
     Ok(ts)
+}
+
+/// The torques held over one step of the controlled march.
+struct StepTorques {
+    /// Time of the step, s.
+    t_s: f64,
+    /// Aerodynamic torque, N m.
+    t_aero: f64,
+    /// Generator torque (HSS), N m.
+    t_gen: f64,
+    /// Step, s.
+    dt: f64,
+}
+
+impl StepTorques {
+    /// Advance the rigid rotor-speed DOF; returns the step's shaft torque `T_aero - J_r dOmega/dt`.
+    fn rigid_variable(
+        &self,
+        d: &Drivetrain,
+        sign: &mut f64,
+        omega: &mut f64,
+        psi: &mut f64,
+    ) -> Result<f64, AeroError> {
+        let f = if *sign > 0.0 {
+            1.0 / d.gearbox_efficiency
+        } else {
+            d.gearbox_efficiency
+        };
+        let j = d.rotor_inertia_kg_m2 + d.gearbox_ratio.powi(2) * d.generator_inertia_kg_m2 * f;
+        let net = self.t_aero - d.gearbox_ratio * self.t_gen * f;
+        let next = *omega + self.dt * net / j;
+        self.check(next, *omega)?;
+        let t_shaft = self.t_aero - d.rotor_inertia_kg_m2 * net / j;
+        if t_shaft != 0.0 {
+            *sign = t_shaft.signum();
+        }
+        *psi += self.dt * 0.5 * (*omega + next);
+        *omega = next;
+        Ok(t_shaft)
+    }
+
+    /// Advance the two-mass drivetrain; returns the shaft torque at the step's start.
+    fn flexible(&self, s: &mut TwoMass, omega: &mut f64, psi: &mut f64) -> Result<f64, AeroError> {
+        let t_shaft = s.shaft_torque_n_m();
+        let next = s.step(self.t_aero, self.t_gen);
+        self.check(next, *omega)?;
+        *omega = next;
+        *psi = s.psi_rad;
+        Ok(t_shaft)
+    }
+
+    /// The new rotor speed must be finite and positive.
+    fn check(&self, next: f64, omega: f64) -> Result<(), AeroError> {
+        if next.is_finite() && next > 0.0 {
+            return Ok(());
+        }
+        Err(AeroError::Unstable(format!(
+            "rotor speed {next} rad/s at t = {} s (from {omega} rad/s, aerodynamic torque {} N m, \
+             generator torque {} N m); the rotor stopped or diverged: try a smaller dt_s or check \
+             the controller file",
+            self.t_s, self.t_aero, self.t_gen
+        )))
+    }
 }

@@ -69,7 +69,41 @@ pub struct Drivetrain {
     pub rated_power_w: f64,
     /// Rated rotor (low-speed shaft) speed, rpm.
     pub rated_rotor_speed_rpm: f64,
+    /// Drivetrain torsional spring between rotor and generator, referred to the low-speed shaft
+    /// (ElastoDyn `DTTorSpr` with `DrTrDOF = True`), N m/rad; absent: a rigid shaft (the
+    /// one-mass model `J dOmega/dt = T_aero - i T_gen / eta_gb`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub torsional_stiffness_n_m_per_rad: Option<f64>,
+    /// Drivetrain torsional damper (ElastoDyn `DTTorDmp`), N m s/rad (used only with a spring).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub torsional_damping_n_m_s_per_rad: f64,
+    /// Generator degree of freedom (ElastoDyn `GenDOF`); `false` (the rotor speed is fixed)
+    /// refuses the variable-speed mode.
+    #[serde(default = "yes", skip_serializing_if = "is_true")]
+    pub generator_dof: bool,
+    /// The controller input file the deck's ServoDyn names (`DLL_InFile`, resolved against the
+    /// ServoDyn file); a variable-speed run with `discon = "nrel5mw"` (the default) uses it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller_file: Option<String>,
 }
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
+}
+
+/// NREL 5 MW rotor inertia about the shaft as ElastoDyn computes it from the deck (blade mass
+/// `BMassDen x AdjBlMs` at the centres of `BldNodes` = 17 equal elements, `HubRad` offset,
+/// `cos^2(PreCone)`, plus `HubIner`): the `Rotor Inertia` of ElastoDyn's summary file,
+/// 38 677 040.613 kg m^2 (checked against the deck in `files.rs`' tests).
+pub const NREL5MW_ROTOR_INERTIA_KG_M2: f64 = 38_677_040.612_880_25;
 
 /// NREL 5 MW blade: second mass moment about the rotor axis, kg m^2, from the ElastoDyn blade
 /// file of the ROSCO deck (`BMassDen` x `AdjBlMs` = 1.04536, trapezoid rule over
@@ -77,19 +111,24 @@ pub struct Drivetrain {
 pub const NREL5MW_BLADE_INERTIA_KG_M2: f64 = 12_811_749.0;
 
 impl Drivetrain {
-    /// NREL 5 MW (ElastoDyn `HubIner` 115 926 kg m^2, `GenIner` 534.116 kg m^2, `GBRatio` 97,
-    /// `GBoxEff` 100 %; ServoDyn `GenEff` 94.4 %; rated 5 MW electrical at 12.1 rpm; rotor
-    /// inertia 3 x [`NREL5MW_BLADE_INERTIA_KG_M2`] + `HubIner` = 38 551 173 kg m^2, so
-    /// J = 43 576 670 kg m^2, 0.3 % below ROSCO's `WE_Jtot` 43 702 538 kg m^2 of its DISCON.IN).
+    /// NREL 5 MW, the numbers the deck gives (ElastoDyn `GenIner` 534.116 kg m^2, `GBRatio` 97,
+    /// `GBoxEff` 100 %, `DTTorSpr` 8.67637e8 N m/rad, `DTTorDmp` 6.215e6 N m s/rad, rotor inertia
+    /// [`NREL5MW_ROTOR_INERTIA_KG_M2`]; ServoDyn `GenEff` 94.4 %; DISCON.IN `VS_RtPwr` 5 MW and
+    /// `PC_RefSpd` 122.90967 rad/s / 97 = 12.1 rpm), so J = 43 702 538 kg m^2 = ROSCO's
+    /// `WE_Jtot`. [`crate::Turbine::nrel5mw`] reads the same numbers from the embedded deck.
     pub fn nrel5mw() -> Drivetrain {
         Drivetrain {
-            rotor_inertia_kg_m2: 3.0 * NREL5MW_BLADE_INERTIA_KG_M2 + 115_926.0,
+            rotor_inertia_kg_m2: NREL5MW_ROTOR_INERTIA_KG_M2,
             generator_inertia_kg_m2: 534.116,
             gearbox_ratio: 97.0,
             gearbox_efficiency: 1.0,
             generator_efficiency: 0.944,
             rated_power_w: 5.0e6,
-            rated_rotor_speed_rpm: 12.1,
+            rated_rotor_speed_rpm: 122.90967 / 97.0 * 30.0 / PI,
+            torsional_stiffness_n_m_per_rad: Some(8.67637e8),
+            torsional_damping_n_m_s_per_rad: 6.215e6,
+            generator_dof: true,
+            controller_file: None,
         }
     }
 
@@ -110,6 +149,10 @@ impl Drivetrain {
             generator_efficiency: 1.0,
             rated_power_w: 1.5e6,
             rated_rotor_speed_rpm: 11.0,
+            torsional_stiffness_n_m_per_rad: None,
+            torsional_damping_n_m_s_per_rad: 0.0,
+            generator_dof: true,
+            controller_file: None,
         }
     }
 
@@ -168,6 +211,22 @@ impl Drivetrain {
             0.1,
             100.0,
             "rpm",
+        )?;
+        if let Some(k) = self.torsional_stiffness_n_m_per_rad {
+            in_range(
+                "drivetrain.torsional_stiffness_n_m_per_rad",
+                k,
+                1.0,
+                1e15,
+                "N m/rad",
+            )?;
+        }
+        in_range(
+            "drivetrain.torsional_damping_n_m_s_per_rad",
+            self.torsional_damping_n_m_s_per_rad,
+            0.0,
+            1e15,
+            "N m s/rad",
         )?;
         Ok(())
     }

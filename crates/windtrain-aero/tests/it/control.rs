@@ -17,7 +17,37 @@ fn mean_tail(x: &[f64], tail: usize) -> f64 {
 }
 
 fn run_nrel(wind: f64, pitch0_deg: f64, rpm0: f64, duration: f64) -> (Turbine, AeroTimeSeries) {
-    let t = Turbine::nrel5mw().unwrap();
+    run_turbine(
+        Turbine::nrel5mw().unwrap(),
+        wind,
+        pitch0_deg,
+        rpm0,
+        duration,
+    )
+}
+
+/// [`run_nrel`] with a rigid shaft (no DTTorSpr).
+fn run_nrel_rigid(
+    wind: f64,
+    pitch0_deg: f64,
+    rpm0: f64,
+    duration: f64,
+) -> (Turbine, AeroTimeSeries) {
+    let mut t = Turbine::nrel5mw().unwrap();
+    t.drivetrain
+        .as_mut()
+        .unwrap()
+        .torsional_stiffness_n_m_per_rad = None;
+    run_turbine(t, wind, pitch0_deg, rpm0, duration)
+}
+
+fn run_turbine(
+    t: Turbine,
+    wind: f64,
+    pitch0_deg: f64,
+    rpm0: f64,
+    duration: f64,
+) -> (Turbine, AeroTimeSeries) {
     let run = AeroRunConfig {
         dt_s: 0.02,
         duration_s: duration,
@@ -146,7 +176,8 @@ fn paper_turbine_holds_1_5_mw_from_12_to_25_m_s_at_11_rpm() {
 fn rotor_speed_obeys_the_angular_momentum_balance() {
     // J (Omega_N - Omega_0) = sum dt (T_aero - i T_gen / eta_gb) and the azimuth advances by the
     // trapezoid of the speeds: both to rounding (1e-9 relative) over a 20 s transient
-    let (t, ts) = run_nrel(14.0, 5.0, 10.0, 20.0);
+    // (the rigid shaft: the built-in deck's DTTorSpr is removed by `run_nrel_rigid`)
+    let (t, ts) = run_nrel_rigid(14.0, 5.0, 10.0, 20.0);
     let d = t.drivetrain.clone().unwrap();
     let dt = 0.02;
     let n = ts.len();

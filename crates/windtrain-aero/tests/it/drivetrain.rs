@@ -52,10 +52,10 @@ fn nrel5mw_rotor_inertia_follows_from_the_blade_file() {
     assert_eq!(d.generator_inertia_kg_m2, value(ELASTODYN, "GenIner"));
     assert_eq!(d.gearbox_ratio, value(ELASTODYN, "GBRatio"));
     assert_eq!(d.gearbox_efficiency, value(ELASTODYN, "GBoxEff") / 100.0);
-    assert_eq!(
-        d.rotor_inertia_kg_m2,
-        3.0 * NREL5MW_BLADE_INERTIA_KG_M2 + value(ELASTODYN, "HubIner")
-    );
+    // the preset's rotor inertia is ElastoDyn's element sum (BldNodes = 17 element centres, not
+    // the trapezoid over the input stations): 0.3 % above the trapezoid value
+    let trapezoid = 3.0 * NREL5MW_BLADE_INERTIA_KG_M2 + value(ELASTODYN, "HubIner");
+    assert!((d.rotor_inertia_kg_m2 / trapezoid - 1.0).abs() < 0.005);
 }
 
 #[test]
@@ -65,8 +65,9 @@ fn nrel5mw_total_inertia_and_ratings_agree_with_the_discon_file() {
     let jtot = discon.number("WE_Jtot").unwrap();
     let j = d.lss_inertia_kg_m2();
     println!("J {j:.0} kg m^2, ROSCO WE_Jtot {jtot:.0}");
-    // ROSCO integrates ElastoDyn's own blade discretisation; the trapezoid rule differs by 0.3 %
-    assert!((j / jtot - 1.0).abs() < 0.005);
+    // ROSCO's WE_Jtot is ElastoDyn's rotor inertia (its summary file) plus 97^2 GenIner, to the
+    // 12 digits of the file
+    assert!((j / jtot - 1.0).abs() < 1e-11);
     assert_eq!(d.gearbox_ratio, discon.number("WE_GearboxRatio").unwrap());
     assert_eq!(d.rated_power_w, discon.number("VS_RtPwr").unwrap());
     assert!((d.generator_efficiency * 100.0 - discon.number("VS_GenEff").unwrap()).abs() < 1e-12);

@@ -14,6 +14,7 @@ mod hostile_files;
 mod no_alloc;
 mod physics;
 mod root_moments;
+mod two_mass;
 mod wind_field;
 mod wind_fit;
 mod yaw;
