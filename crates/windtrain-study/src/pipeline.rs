@@ -398,7 +398,8 @@ impl RotorRun {
     /// `Converged`, `Fallback`, `NoValidPhi` (elements per step), then the aerodynamic blade root
     /// moments `RootMyc{b}` (out-of-plane / flap) and `RootMxc{b}` (in-plane / edge), N m, named
     /// after OpenFAST's coned-frame channels (`AeroTimeSeries::blade_root_flap_moment_n_m` and
-    /// `blade_root_edge_moment_n_m`).
+    /// `blade_root_edge_moment_n_m`); a controlled run adds the controller and drivetrain
+    /// channels of `push_control_channels` (prescribed runs do not: their tables are unchanged).
     pub fn table(&self) -> Result<TimeSeries, StudyError> {
         let a = &self.series;
         let mut ts = TimeSeries::new(a.time_s.clone());
@@ -428,8 +429,32 @@ impl RotorRun {
         for (b, v) in a.blade_root_edge_moment_n_m.iter().enumerate() {
             ts.push(&format!("RootMxc{}", b + 1), "N m", v.clone())?;
         }
+        if !a.shaft_torque_n_m.is_empty() {
+            push_control_channels(&mut ts, a)?;
+        }
         Ok(ts)
     }
+}
+
+/// The controller and drivetrain channels of a controlled run, OpenFAST's names and units:
+/// `RotSpeed` and `GenSpeed` (rpm), `BldPitch{b}` (deg, collective), `GenTq` (kN m), `GenPwr`
+/// (kW), `RotTorq` and `LSShftTq` (kN m; the same low-speed-shaft torque, as in ElastoDyn).
+fn push_control_channels(
+    ts: &mut TimeSeries,
+    a: &windtrain_aero::AeroTimeSeries,
+) -> Result<(), StudyError> {
+    let scaled = |v: &[f64], k: f64| v.iter().map(|x| x * k).collect::<Vec<f64>>();
+    let rpm = 30.0 / std::f64::consts::PI;
+    ts.push("RotSpeed", "rpm", scaled(&a.rotor_speed_series_rad_s, rpm))?;
+    ts.push("GenSpeed", "rpm", scaled(&a.generator_speed_rad_s, rpm))?;
+    let pitch_deg: Vec<f64> = a.pitch_rad.iter().map(|x| x.to_degrees()).collect();
+    for b in 0..a.blade_torque_n_m.len() {
+        ts.push(&format!("BldPitch{}", b + 1), "deg", pitch_deg.clone())?;
+    }
+    ts.push("GenTq", "kN m", scaled(&a.generator_torque_n_m, 1e-3))?;
+    ts.push("GenPwr", "kW", scaled(&a.electrical_power_w, 1e-3))?;
+    ts.push("RotTorq", "kN m", scaled(&a.shaft_torque_n_m, 1e-3))?;
+    ts.push("LSShftTq", "kN m", scaled(&a.shaft_torque_n_m, 1e-3))
 }
 
 impl RunResult {
