@@ -500,8 +500,8 @@ fn load_drivetrain(
         ed,
         "BldNodes",
         &ed_file,
-        |x| x >= 1.0 && x.fract() == 0.0,
-        "not a count",
+        |x| (1.0..=1e4).contains(&x) && x.fract() == 0.0,
+        "not a count in [1, 10000]",
     )?;
     let mut rotor = checked(ed, "HubIner", &ed_file, nonneg, "must be >= 0 kg m^2")?;
     for b in 1..=n_blades {

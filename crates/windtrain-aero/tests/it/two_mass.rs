@@ -340,3 +340,121 @@ fn the_drivetrain_mode_shows_in_the_shaft_torque_response() {
     println!("rigid shaft at {f_peak:.1} Hz: {h_rigid:.4} (closed form {share:.4})");
     assert!((h_rigid / share - 1.0).abs() < 0.05, "{h_rigid} {share}");
 }
+
+/// A copy of the NREL 5 MW deck in a scratch folder, `edit` applied to `file` (or the file
+/// removed when `edit` returns `None`).
+fn deck_with(name: &str, file: &str, edit: impl Fn(&str) -> Option<String>) -> std::path::PathBuf {
+    let src = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/turbines/nrel5mw"
+    ));
+    let dst =
+        std::env::temp_dir().join(format!("windtrain-two-mass-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(dst.join("Airfoils")).unwrap();
+    for dir in [src.to_path_buf(), src.join("Airfoils")] {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_file() {
+                std::fs::copy(&p, dst.join(p.strip_prefix(src).unwrap())).unwrap();
+            }
+        }
+    }
+    let target = dst.join(file);
+    match edit(&std::fs::read_to_string(&target).unwrap()) {
+        Some(t) => std::fs::write(&target, t).unwrap(),
+        None => std::fs::remove_file(&target).unwrap(),
+    }
+    dst.join("NREL-5MW.fst")
+}
+
+const ED: &str = "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat";
+const SD: &str = "NRELOffshrBsline5MW_Onshore_ServoDyn.dat";
+
+#[test]
+fn contradictory_or_missing_drivetrain_entries_name_file_and_line() {
+    // DrTrDOF = True with no spring: ElastoDyn file, the DTTorSpr line (125)
+    let fst = deck_with("spring0", ED, |t| {
+        Some(t.replace("8.67637E+08   DTTorSpr", "0   DTTorSpr"))
+    });
+    let e = load_fst(&fst).unwrap_err().to_string();
+    assert!(
+        e.contains(ED) && e.contains(":125:") && e.contains("DTTorSpr"),
+        "{e}"
+    );
+    // the controller's gearbox ratio contradicts GBRatio: DISCON.IN, its line (124)
+    let fst = deck_with("ratio", "DISCON.IN", |t| {
+        Some(t.replace(
+            "97.0                ! WE_GearboxRatio",
+            "96.0                ! WE_GearboxRatio",
+        ))
+    });
+    let e = load_fst(&fst).unwrap_err().to_string();
+    assert!(
+        e.contains("DISCON.IN:124:") && e.contains("WE_GearboxRatio") && e.contains("GBRatio"),
+        "{e}"
+    );
+    // ServoDyn without GenEff: named
+    let fst = deck_with("geneff", SD, |t| {
+        Some(t.replace("GenEff ", "GenEfficiency "))
+    });
+    let e = load_fst(&fst).unwrap_err().to_string();
+    assert!(e.contains(SD) && e.contains("GenEff"), "{e}");
+    // a GBoxEff out of range: the ElastoDyn line (123)
+    let fst = deck_with("gbeff", ED, |t| {
+        Some(t.replace("        100   GBoxEff", "        140   GBoxEff"))
+    });
+    let e = load_fst(&fst).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("{ED}:123:")) && e.contains("GBoxEff"),
+        "{e}"
+    );
+}
+
+#[test]
+fn deck_flags_and_absent_files() {
+    // no ServoDyn file: the aerodynamics load, the drivetrain is absent with the reason, and a
+    // controlled run says so
+    let fst = deck_with("nosd", SD, |_| None);
+    let t = load_fst(&fst).unwrap();
+    assert!(t.drivetrain.is_none());
+    assert!(t.provenance.contains(SD), "{}", t.provenance);
+    // DrTrDOF = False: a rigid shaft
+    let fst = deck_with("rigid", ED, |t| {
+        Some(t.replace("True          DrTrDOF", "False         DrTrDOF"))
+    });
+    let d = load_fst(&fst).unwrap().drivetrain.unwrap();
+    assert_eq!(d.torsional_stiffness_n_m_per_rad, None);
+    assert!(d.controller_file.unwrap().ends_with("DISCON.IN"));
+    // GenDOF = False: variable speed is refused, naming GenDOF
+    let fst = deck_with("gendof", ED, |t| {
+        Some(t.replace("True          GenDOF", "False         GenDOF"))
+    });
+    let t = load_fst(&fst).unwrap();
+    let r = config(ControlMode::VariableSpeed, 0.0, 9.0, 1.0);
+    let e = simulate(&t, &UniformInflow { speed_m_s: 8.0 }, &r, &Progress::new())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("GenDOF"), "{e}");
+}
+
+#[test]
+fn a_deck_variable_speed_run_uses_the_deck_controller_file() {
+    // the disk deck with nothing typed in runs variable speed through its own DISCON.IN and gives
+    // the built-in's results (the same files), bit for bit
+    let disk = load_fst(std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/turbines/nrel5mw/NREL-5MW.fst"
+    )))
+    .unwrap();
+    let a = run(&disk, ControlMode::VariableSpeed, 12.0, 2.0, 11.0, 5.0);
+    let b = run(
+        &Turbine::nrel5mw().unwrap(),
+        ControlMode::VariableSpeed,
+        12.0,
+        2.0,
+        11.0,
+        5.0,
+    );
+    assert_eq!(fingerprint(&a), fingerprint(&b));
+    assert_eq!(a.shaft_torque_n_m, b.shaft_torque_n_m);
+}

@@ -233,3 +233,63 @@ fn aero_refuses_a_bts_that_does_not_fit_and_wraps_only_when_asked() {
         assert!(err.contains(want), "{want} not in: {err}");
     }
 }
+
+#[test]
+fn aero_runs_the_published_deck_variable_speed_with_nothing_typed_in() {
+    // issue 19: the .fst deck brings its drivetrain (ElastoDyn), ServoDyn's DISCON.IN and the
+    // OpenFAST controller and drivetrain channels land in aero.csv; RotTorq = LSShftTq, and
+    // GenPwr = GenTq GenSpeed GenEff in OpenFAST units (kW = kN m x rad/s; 1e-9 relative)
+    let dir = tempfile::tempdir().unwrap();
+    let fst = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../data/turbines/nrel5mw/NREL-5MW.fst"
+    );
+    let out = windtrain()
+        .args([
+            "aero",
+            "--turbine",
+            fst,
+            "--set",
+            "aero.control.mode=variable-speed",
+            "--set",
+            "wind.grid_width_m=140",
+            "--set",
+            "wind.grid_height_m=140",
+            "--duration-s",
+            "2",
+            "--no-turbulence",
+            "--quiet",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.path().join("aero.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).expect(n);
+    let row: Vec<f64> = lines
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    for n in ["RotSpeed [rpm]", "BldPitch1 [deg]", "BldPitch3 [deg]"] {
+        assert!(row[col(n)].is_finite(), "{n}");
+    }
+    assert_eq!(row[col("RotTorq [kN m]")], row[col("LSShftTq [kN m]")]);
+    let p =
+        row[col("GenTq [kN m]")] * row[col("GenSpeed [rpm]")] * std::f64::consts::PI / 30.0 * 0.944;
+    assert!((p / row[col("GenPwr [kW]")] - 1.0).abs() < 1e-9);
+    let text = std::fs::read_to_string(dir.path().join("aero.out")).unwrap();
+    let names = text.lines().nth(6).unwrap();
+    assert!(
+        names.contains("RotTorq") && names.contains("GenTq"),
+        "{names}"
+    );
+}
