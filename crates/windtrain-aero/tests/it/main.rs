@@ -16,6 +16,7 @@ mod input_files;
 mod no_alloc;
 mod physics;
 mod root_moments;
+mod two_mass;
 mod wind_field;
 mod wind_fit;
 mod yaw;
