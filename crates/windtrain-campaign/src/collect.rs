@@ -167,11 +167,13 @@ pub fn read_results_with(
     allow_incomplete: bool,
 ) -> Result<(Manifest, Vec<CaseResult>, Option<Incomplete>), StudyError> {
     let m = read_manifest(dir)?;
+    // What each case must have run: the case files the manifest's campaign gives.
+    let campaign = super::run::manifest_campaign(dir, &m)?;
     let mut out = Vec::with_capacity(m.cases.len());
     let mut missing = Vec::new();
     let mut failed = Vec::new();
     for case in &m.cases {
-        let p = result_path(dir, &case.id);
+        let p = result_path(dir, &case.id)?;
         let Ok(text) = std::fs::read_to_string(&p) else {
             match read_failure(dir, &m.hash, case) {
                 Some(f) => failed.push((case.id.clone(), f.message)),
@@ -187,6 +189,16 @@ pub fn read_results_with(
             return Err(StudyError::Resume {
                 path: p.display().to_string(),
                 message: "the result belongs to another campaign or case; delete it and run the case again".into(),
+            });
+        }
+        let expected = super::plan::case_file(&campaign, case.clone())?.case_hash;
+        if r.case_hash != expected {
+            return Err(StudyError::Resume {
+                path: p.display().to_string(),
+                message: format!(
+                    "the result ran case hash {}, not the campaign's case {} (hash {expected}): its case file was edited; delete the result and run the case again from the plan",
+                    r.case_hash, case.id
+                ),
             });
         }
         out.push(r);
@@ -359,7 +371,21 @@ pub fn collect(dir: &Path) -> Result<CampaignResults, StudyError> {
 
 /// [`collect`], and with `allow_incomplete` over the finished cases only (missing and failed
 /// cases named in the results and the report, hours renormalised: [`read_results_with`]).
+/// The folder is locked while it is written (`crate::folder`): a running campaign is not
+/// collected under it.
 pub fn collect_with(dir: &Path, allow_incomplete: bool) -> Result<CampaignResults, StudyError> {
+    let m = read_manifest(dir)?;
+    let lock = crate::folder::lock_folder(dir, &m.hash, false)?;
+    let r = collect_unlocked(dir, allow_incomplete)?;
+    lock.finish_written().map_err(crate::folder::outdir_error)?;
+    Ok(r)
+}
+
+/// [`collect_with`] by a caller that holds the folder lock.
+pub(crate) fn collect_unlocked(
+    dir: &Path,
+    allow_incomplete: bool,
+) -> Result<CampaignResults, StudyError> {
     let (m, cases, incomplete) = read_results_with(dir, allow_incomplete)?;
     let mut results = build(&m, cases)?;
     results.incomplete = incomplete;

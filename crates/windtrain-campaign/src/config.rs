@@ -158,8 +158,14 @@ pub struct CampaignConfig {
     pub climate: ClimateConfig,
     /// DEL exponents and the torque bins of the LDD and K_gamma.
     pub fatigue: FatigueSettings,
-    /// The base scenario (path or embedded table; absent: the paper scenario with the
-    /// fixed-speed pitch controller, `aero.control.mode = "fixed-speed-pitch"`).
+    /// Start each case from its bin's steady operating point (rotor speed and pitch from the
+    /// steady rotor and the controller's schedule, [`crate::start`]), so the counted window holds
+    /// no start-up swing; false: the base's `aero.control.initial_*` (or the turbine's).
+    pub steady_start: bool,
+    /// The base scenario (path or embedded table; default an empty table). Whatever it leaves
+    /// out takes the campaign's defaults (see [`campaign_preset`]): the turbine's default
+    /// controller, the IEC wind (Kaimal spectrum, IEC coherence, `scale_iec = "hub"`), the exact
+    /// gear integrator where the gearbox allows it.
     pub base: Option<BaseScenario>,
 }
 
@@ -174,7 +180,10 @@ impl Default for CampaignConfig {
             yaw_misalignment_deg: vec![0.0],
             climate: ClimateConfig::default(),
             fatigue: FatigueSettings::default(),
-            base: None,
+            steady_start: true,
+            base: Some(BaseScenario::Embedded(
+                Value::Object(serde_json::Map::new()),
+            )),
         }
     }
 }
@@ -248,12 +257,93 @@ pub struct ResolvedCampaign {
     pub hash: String,
 }
 
-/// The base scenario used when a campaign names none: the paper's with the fixed-speed pitch
-/// controller (holding rated power above rated wind).
+/// The base scenario used when a campaign names none: the scenario defaults with the campaign's
+/// defaults ([`campaign_preset`]) for the paper turbine.
 pub fn default_base() -> Scenario {
-    let mut s = Scenario::default();
-    s.aero.control.mode = windtrain_aero::ControlMode::FixedSpeedPitch;
-    s
+    base_with_preset(Value::Object(serde_json::Map::new())).unwrap_or_default()
+}
+
+/// A base file's own value tree (its relative paths made absolute against its folder), without
+/// the scenario defaults: what the user chose.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+struct RawTree(Value);
+
+impl Validate for RawTree {
+    fn path_fields() -> &'static [windtrain_core::config::PathField] {
+        Scenario::path_fields()
+    }
+    fn validate(&self) -> Result<(), ConfigError> {
+        Ok(())
+    }
+}
+
+/// Whether the user's tree gives the dotted field `path`.
+fn gives(tree: &Value, path: &str) -> bool {
+    tree.pointer(&format!("/{}", path.replace('.', "/")))
+        .is_some()
+}
+
+/// The campaign's defaults for what the user's base `tree` leaves out (its own choices always
+/// win), from the scenario the tree gives on its own (`plain`):
+/// - `aero.control.mode`: the turbine's default controller, never prescribed speed in silence:
+///   `fixed-speed-pitch` for the paper turbine, `variable-speed` for a turbine with a drivetrain
+///   (a deck or `nrel5mw`, with its DISCON.IN); a turbine with neither is an error naming the field;
+/// - `wind.spectrum` and `wind.coherence` (when neither is given): `iec`, the IEC 61400-1 Kaimal
+///   spectrum with its exponential coherence, as DLC 1.2 asks;
+/// - `wind.scale_iec`: `hub`, the realised hub sigma_u scaled to the NTM sigma_1 of the bin;
+/// - `gear_solver.integrator`: `exact` where the gearbox allows it (constant mesh stiffness, no
+///   contact loss; `windtrain_gear::discrete::exact_unsupported`), else `rk4`.
+pub fn campaign_preset(tree: &Value, plain: &Scenario) -> Result<Value, ConfigError> {
+    let mut p = Value::Object(serde_json::Map::new());
+    let mut set = |path: &str, v: &str| {
+        windtrain_core::config::apply_override(&mut p, &format!("{path}=\"{v}\""))
+    };
+    if !gives(tree, "aero.control.mode") {
+        let kind = &plain.turbine.kind;
+        let turbine = plain.turbine.to_turbine().map_err(|e| {
+            ConfigError::inconsistent(&["turbine.kind"], format!("cannot build the turbine: {e}"))
+        })?;
+        let mode = if kind == "paper" {
+            "fixed-speed-pitch"
+        } else if turbine.drivetrain.is_some() {
+            "variable-speed"
+        } else {
+            return Err(ConfigError::inconsistent(
+                &["aero.control.mode", "turbine.kind"],
+                format!(
+                    "the turbine `{kind}` has no drivetrain data for a controller: a DLC 1.2 campaign does not run prescribed speed unasked; set aero.control.mode (\"prescribed\" to run it anyway)"
+                ),
+            ));
+        };
+        set("aero.control.mode", mode)?;
+    }
+    if !gives(tree, "wind.spectrum") && !gives(tree, "wind.coherence") {
+        set("wind.spectrum", "iec")?;
+        set("wind.coherence", "iec")?;
+    }
+    if !gives(tree, "wind.scale_iec") {
+        set("wind.scale_iec", "hub")?;
+    }
+    if !gives(tree, "gear_solver.integrator") {
+        let cfg = plain.stage_configs()?;
+        let exact = windtrain_gear::GearModel::new(&cfg.gearbox)
+            .map(|m| windtrain_gear::discrete::exact_unsupported(&m).is_none())
+            .unwrap_or(false);
+        set(
+            "gear_solver.integrator",
+            if exact { "exact" } else { "rk4" },
+        )?;
+    }
+    Ok(p)
+}
+
+/// The base scenario of the user's tree with the campaign's defaults below it.
+fn base_with_preset(tree: Value) -> Result<Scenario, ConfigError> {
+    let plain = windtrain_core::config::load_value::<Scenario>(tree.clone(), &[])?;
+    let mut full = campaign_preset(&tree, &plain)?;
+    windtrain_core::config::merge(&mut full, tree);
+    windtrain_core::config::load_value::<Scenario>(full, &[])
 }
 
 impl CampaignConfig {
@@ -271,8 +361,8 @@ impl CampaignConfig {
     /// file's folder; absent: the working directory).
     pub fn resolve(&self, dir: Option<&Path>) -> Result<ResolvedCampaign, ConfigError> {
         self.validate()?;
-        let base = match &self.base {
-            None => default_base(),
+        let tree = match &self.base {
+            None => Value::Object(serde_json::Map::new()),
             Some(BaseScenario::Path(p)) => {
                 let mut path = PathBuf::from(p);
                 if path.is_relative()
@@ -287,14 +377,13 @@ impl CampaignConfig {
                         &format!("an existing scenario file ({} not found)", path.display()),
                     ));
                 }
-                windtrain_core::load::<Scenario>(Some(&path), &[])
+                windtrain_core::load::<RawTree>(Some(&path), &[])
                     .map_err(|e| e.prefixed("base"))?
+                    .0
             }
-            Some(BaseScenario::Embedded(v)) => {
-                windtrain_core::config::load_value::<Scenario>(v.clone(), &[])
-                    .map_err(|e| e.prefixed("base"))?
-            }
+            Some(BaseScenario::Embedded(v)) => v.clone(),
         };
+        let base = base_with_preset(tree).map_err(|e| e.prefixed("base"))?;
         base.validate().map_err(|e| e.prefixed("base"))?;
         if base.aero.yaw_misalignment_rad != 0.0 {
             return Err(ConfigError::inconsistent(

@@ -7,6 +7,8 @@
 //!   settings, base scenario) and its hash;
 //! - [`mod@plan`]: the cases (bin x yaw x seed), their derived seeds and self-contained case files;
 //! - [`mod@run`]: one case to one result; a whole campaign in parallel into a resumable folder;
+//! - [`mod@folder`]: case ids as names, the folder lock and the per-case claims;
+//! - [`mod@start`]: the steady operating point each case starts from;
 //! - [`mod@collect`]: lifetime results from the case results, CSV and JSON;
 //! - [`mod@report`]: the HTML report, `report.html`.
 //!
@@ -16,12 +18,16 @@
 pub mod climate;
 pub mod collect;
 pub mod config;
+pub mod folder;
 pub mod plan;
 pub mod report;
 pub mod run;
+pub mod start;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_safety;
 
 use windtrain_fatigue::FatigueError;
 use windtrain_study::StudyError;
@@ -37,7 +43,7 @@ pub(crate) fn fatigue_error(e: FatigueError) -> StudyError {
 
 pub use collect::{CampaignResults, Incomplete, collect, collect_with};
 pub use config::{CampaignConfig, ResolvedCampaign};
-pub use plan::{CaseFile, CaseSpec, case_files, read_case_file};
+pub use plan::{CaseFile, CaseSpec, case_file, case_files, case_hash, read_case_file};
 pub use run::{
     CampaignStatus, CaseFailure, CaseResult, Manifest, plan, run_campaign, run_case, run_case_into,
 };

@@ -29,7 +29,7 @@ use windtrain_study::StudyError;
 use windtrain_study::scenario::Scenario;
 
 /// Format tag of a case file.
-pub const CASE_FILE_FORMAT: &str = "windtrain-campaign-case/1";
+pub const CASE_FILE_FORMAT: &str = "windtrain-campaign-case/2";
 
 /// One case of a campaign.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,6 +80,21 @@ pub struct CaseFile {
     pub scenario: Scenario,
     /// How its results are analysed.
     pub analysis: Analysis,
+    /// Hash of what runs: the campaign hash, the case, its scenario and its analysis
+    /// ([`case_hash`]); a case file whose content does not match it is refused.
+    pub case_hash: String,
+}
+
+/// Hash of what a case runs (16 hex digits, FNV-1a 64 of the canonical JSON of the campaign
+/// hash, the case spec, the scenario and the analysis settings).
+pub fn case_hash(file: &CaseFile) -> Result<String, StudyError> {
+    let v = serde_json::json!({
+        "campaign_hash": file.campaign_hash,
+        "case": file.case,
+        "scenario": file.scenario.to_value()?,
+        "analysis": file.analysis,
+    });
+    Ok(super::config::hash_json(&v))
 }
 
 /// SplitMix64 finaliser (Steele, Lea and Flood 2014): spreads a 64-bit value over all bits.
@@ -100,12 +115,25 @@ pub fn case_seed(campaign_seed: u64, id: &str) -> u64 {
 pub fn analysis(c: &ResolvedCampaign) -> Result<Analysis, StudyError> {
     let f: &FatigueSettings = &c.config.fatigue;
     Ok(Analysis {
-        transient_s: c
-            .config
-            .transient_s
-            .unwrap_or(c.base.simulation.transient_s),
+        transient_s: transient_s(c),
         del: f.del.clone(),
         torque_edges_n_m: f.edges(nominal_torque(&c.base)?),
+    })
+}
+
+/// Start-up transient left out of every case when the campaign gives none, s: long enough for
+/// the controller and the rotor to settle from the steady start (issue 19).
+pub const DEFAULT_TRANSIENT_S: f64 = 30.0;
+
+/// The transient a campaign's cases leave out, s: `transient_s` if given, else the larger of the
+/// base's `simulation.transient_s` and [`DEFAULT_TRANSIENT_S`], at most half the case duration.
+pub fn transient_s(c: &ResolvedCampaign) -> f64 {
+    c.config.transient_s.unwrap_or_else(|| {
+        c.base
+            .simulation
+            .transient_s
+            .max(DEFAULT_TRANSIENT_S)
+            .min(0.5 * c.config.duration_s)
     })
 }
 
@@ -124,7 +152,7 @@ pub fn cases(c: &ResolvedCampaign) -> Result<Vec<CaseSpec>, StudyError> {
     for (ib, bin) in b.bins.iter().enumerate() {
         for (iy, yaw) in yaws.iter().enumerate() {
             for is in 0..n_seeds {
-                let id = format!("b{ib:02}-y{iy:02}-s{is:02}");
+                let id = crate::folder::case_id(ib, iy, is);
                 out.push(CaseSpec {
                     index: out.len(),
                     seed: case_seed(c.config.seed, &id),
@@ -148,59 +176,97 @@ pub fn cases(c: &ResolvedCampaign) -> Result<Vec<CaseSpec>, StudyError> {
 pub fn case_scenario(c: &ResolvedCampaign, case: &CaseSpec) -> Result<Scenario, StudyError> {
     let mut s = c.base.clone();
     s.simulation.duration_s = c.config.duration_s;
-    if let Some(t) = c.config.transient_s {
-        s.simulation.transient_s = t;
-    }
+    s.simulation.transient_s = transient_s(c);
     s.simulation.seed = case.seed;
     s.wind.mean_speed_m_s = case.wind_speed_m_s;
     s.wind.turbulence_level = TurbulenceLevel::Intensity {
         turbulence_intensity: case.turbulence_intensity,
     };
     s.aero.yaw_misalignment_rad = case.yaw_misalignment_deg.to_radians();
+    if c.config.steady_start {
+        crate::start::set_steady_start(&mut s, case.wind_speed_m_s)
+            .map_err(|e| prefixed(e, &format!("case {}: steady start", case.id)))?;
+    }
     s.validate()
         .map_err(|e| e.prefixed(&format!("case {}", case.id)))?;
     Ok(s)
 }
 
+/// The case file of `case` in the campaign.
+pub fn case_file(c: &ResolvedCampaign, case: CaseSpec) -> Result<CaseFile, StudyError> {
+    let mut f = CaseFile {
+        format: CASE_FILE_FORMAT.into(),
+        campaign_hash: c.hash.clone(),
+        scenario: case_scenario(c, &case)?,
+        case,
+        analysis: analysis(c)?,
+        case_hash: String::new(),
+    };
+    f.case_hash = case_hash(&f)?;
+    Ok(f)
+}
+
 /// The case files of every case of the campaign.
 pub fn case_files(c: &ResolvedCampaign) -> Result<Vec<CaseFile>, StudyError> {
-    let a = analysis(c)?;
     cases(c)?
         .into_iter()
-        .map(|case| {
-            Ok(CaseFile {
-                format: CASE_FILE_FORMAT.into(),
-                campaign_hash: c.hash.clone(),
-                scenario: case_scenario(c, &case)?,
-                case,
-                analysis: a.clone(),
-            })
-        })
+        .map(|case| case_file(c, case))
         .collect()
 }
 
-/// Where the case file of `id` is written by `plan` under `dir`.
-pub fn plan_path(dir: &Path, id: &str) -> PathBuf {
-    dir.join("plan").join(format!("{id}.json"))
+/// A study error with `prefix` in front of its message (configuration errors keep their type).
+fn prefixed(e: StudyError, prefix: &str) -> StudyError {
+    match e {
+        StudyError::Config(c) => StudyError::Config(c.prefixed(prefix)),
+        StudyError::Data(m) => StudyError::Data(format!("{prefix}: {m}")),
+        e => e,
+    }
 }
 
-/// Read a case file, checking its format tag.
+/// Where the case file of `id` is written by `plan` under `dir` (the id checked: a name, not a
+/// path).
+pub fn plan_path(dir: &Path, id: &str) -> Result<PathBuf, StudyError> {
+    crate::folder::id_path(dir, "plan", id, ".json")
+}
+
+/// Read a case file: its format tag, its id (a case id that matches its bin, yaw and seed
+/// indices, never a path), its content against its own `case_hash` (an edited scenario or case
+/// is refused), its scenario's validity.
 pub fn read_case_file(path: &Path) -> Result<CaseFile, StudyError> {
-    let text = std::fs::read_to_string(path).map_err(|e| StudyError::io(path, e))?;
-    let f: CaseFile = serde_json::from_str(&text).map_err(|e| {
+    let source = path.display().to_string();
+    let parse = |message: String| {
         StudyError::Config(windtrain_core::ConfigError::Parse {
-            source_name: path.display().to_string(),
-            message: format!("not a campaign case file: {e}"),
+            source_name: source.clone(),
+            message,
         })
-    })?;
-    if f.format != CASE_FILE_FORMAT {
-        return Err(StudyError::Config(windtrain_core::ConfigError::Parse {
-            source_name: path.display().to_string(),
-            message: format!(
-                "format \"{}\" is not \"{CASE_FILE_FORMAT}\" (written by another windtrain version?)",
-                f.format
-            ),
-        }));
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| StudyError::io(path, e))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| parse(format!("not a campaign case file: {e}")))?;
+    let format = v.get("format").and_then(|f| f.as_str()).unwrap_or("");
+    if format != CASE_FILE_FORMAT {
+        return Err(parse(format!(
+            "format \"{format}\" is not \"{CASE_FILE_FORMAT}\" (written by another windtrain version? plan the campaign again)"
+        )));
+    }
+    if let Some(id) = v.pointer("/case/id").and_then(|i| i.as_str()) {
+        crate::folder::check_case_id(id, &source, "case.id")?;
+    }
+    let f: CaseFile =
+        serde_json::from_value(v).map_err(|e| parse(format!("not a campaign case file: {e}")))?;
+    let c = &f.case;
+    let own = crate::folder::case_id(c.bin, c.yaw_index, c.seed_index);
+    if c.id != own {
+        return Err(parse(format!(
+            "case.id = {:?} does not match case.bin, case.yaw_index and case.seed_index (which give {own:?})",
+            c.id
+        )));
+    }
+    if case_hash(&f)? != f.case_hash {
+        return Err(parse(format!(
+            "the case's content does not match its case_hash {}: the scenario, the case or the analysis settings were edited after `plan` (plan the campaign again instead)",
+            f.case_hash
+        )));
     }
     f.scenario
         .validate()

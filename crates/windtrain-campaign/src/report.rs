@@ -58,6 +58,34 @@ fn schedule_plot(r: &CampaignResults, channel: &str, scale: f64, title: &str, y:
     })
 }
 
+/// One line per distinct warning of the cases, with the cases that raised it (up to 8 named).
+fn warning_lines(r: &CampaignResults) -> Vec<String> {
+    let mut seen: Vec<(&windtrain_study::warnings::Warning, Vec<&str>)> = Vec::new();
+    for c in &r.cases {
+        for w in &c.warnings {
+            match seen.iter_mut().find(|(x, _)| *x == w) {
+                Some((_, ids)) => ids.push(&c.case.id),
+                None => seen.push((w, vec![&c.case.id])),
+            }
+        }
+    }
+    seen.into_iter()
+        .map(|(w, ids)| {
+            let more = if ids.len() > 8 {
+                format!(" and {} more", ids.len() - 8)
+            } else {
+                String::new()
+            };
+            let shown: Vec<&str> = ids.iter().take(8).copied().collect();
+            format!(
+                "Warning ({} case(s): {}{more}): {w}",
+                ids.len(),
+                shown.join(", ")
+            )
+        })
+        .collect()
+}
+
 /// Write the report of `r` (from the folder of manifest `m`) to `path`.
 pub fn write(path: &Path, m: &Manifest, r: &CampaignResults) -> Result<(), StudyError> {
     let c = &m.config;
@@ -117,6 +145,7 @@ pub fn write(path: &Path, m: &Manifest, r: &CampaignResults) -> Result<(), Study
     if let Some(inc) = &r.incomplete {
         intro.push(inc.note());
     }
+    intro.extend(warning_lines(r));
     let mut sections = Vec::new();
 
     // Bins.

@@ -45,7 +45,7 @@ use windtrain_study::timeseries::{interpolate, write_json};
 use windtrain_study::warnings::{Warning, scenario_warnings};
 
 /// Format tag of a case result.
-pub const CASE_RESULT_FORMAT: &str = "windtrain-campaign-result/1";
+pub const CASE_RESULT_FORMAT: &str = "windtrain-campaign-result/2";
 /// Format tag of the manifest.
 pub const MANIFEST_FORMAT: &str = "windtrain-campaign/1";
 
@@ -68,14 +68,14 @@ pub struct CaseFailure {
     pub message: String,
 }
 
-/// Path of the failure record of case `id` under `dir`.
-pub fn error_path(dir: &Path, id: &str) -> PathBuf {
-    dir.join("cases").join(format!("{id}.error.json"))
+/// Path of the failure record of case `id` under `dir` (the id checked: a name, not a path).
+pub fn error_path(dir: &Path, id: &str) -> Result<PathBuf, StudyError> {
+    crate::folder::id_path(dir, "cases", id, ".error.json")
 }
 
 /// The failure record of `case` in `dir`, if there is one of the campaign `hash`.
 pub fn read_failure(dir: &Path, hash: &str, case: &CaseSpec) -> Option<CaseFailure> {
-    let text = std::fs::read_to_string(error_path(dir, &case.id)).ok()?;
+    let text = std::fs::read_to_string(error_path(dir, &case.id).ok()?).ok()?;
     let f: CaseFailure = serde_json::from_str(&text).ok()?;
     (f.format == CASE_ERROR_FORMAT && f.campaign_hash == hash && f.case == *case).then_some(f)
 }
@@ -148,8 +148,48 @@ pub struct CaseResult {
     pub k_gamma_sun_planet: KGammaByTorque,
     /// K_gamma of the ring-planet meshes per torque bin.
     pub k_gamma_ring_planet: KGammaByTorque,
-    /// Warnings about the case's scenario.
+    /// Hash of what ran ([`super::plan::case_hash`] of the case file): `collect` refuses a
+    /// result whose hash is not the one of the manifest's case.
+    pub case_hash: String,
+    /// Every warning of the case: its scenario's (e.g. the gear model's mesh stiffness, a
+    /// gearbox far from the turbine's rated torque) and its stages' (e.g. a wind field whose hub
+    /// sigma_u falls short of the NTM sigma_1).
     pub warnings: Vec<Warning>,
+}
+
+/// Largest ratio between the turbine's rated low-speed-shaft torque and the gearbox's nominal
+/// carrier torque (either way) before a case carries a warning, dimensionless. The paper
+/// turbine on its own gearbox is at 1.2 (the rotor's rated torque includes the drivetrain
+/// losses); the NREL 5 MW rotor on the paper's 1.5 MW gearbox is at 3.5.
+pub const GEARBOX_TORQUE_RATIO_LIMIT: f64 = 1.5;
+
+/// The warning for a gearbox whose nominal carrier torque is far from the turbine's rated torque
+/// `P_rated / (eta omega_rated)` (a warning, not an error: a scaled gearbox can be meant; the
+/// LDD and K_gamma bins then sit far from the loads).
+pub fn gearbox_torque_warning(
+    s: &windtrain_study::scenario::Scenario,
+) -> Result<Option<Warning>, StudyError> {
+    let cfg = s.stage_configs()?;
+    let Some(d) = &cfg.turbine.drivetrain else {
+        return Ok(None);
+    };
+    let omega = windtrain_aero::Turbine::omega_rad_s(cfg.turbine.rotor_speed_rpm);
+    let rated = d.rated_power_w / (d.gearbox_efficiency * d.generator_efficiency) / omega;
+    let nominal = cfg.gearbox.nominal_carrier_torque_n_m();
+    let ratio = rated / nominal;
+    if (1.0 / GEARBOX_TORQUE_RATIO_LIMIT..=GEARBOX_TORQUE_RATIO_LIMIT).contains(&ratio) {
+        return Ok(None);
+    }
+    Ok(Some(Warning {
+        section: "gearbox".into(),
+        message: format!(
+            "the turbine's rated torque ({:.3} MN m: {:.3} MW at {:.2} rpm) is {ratio:.2} x the gearbox's nominal carrier torque ({:.3} MN m): the gearbox does not belong to this turbine, so its loads, LDD and K_gamma bins are far from its rating (give a [gearbox] for the turbine)",
+            rated * 1e-6,
+            d.rated_power_w * 1e-6,
+            cfg.turbine.rotor_speed_rpm,
+            nominal * 1e-6
+        ),
+    }))
 }
 
 fn stats(name: &str, unit: &str, x: &[f64]) -> ChannelStats {
@@ -287,6 +327,9 @@ pub fn run_case(
         .map_err(|e| e.prefixed(&format!("case {}: scenario", file.case.id)))?;
     let run = rotor_run(s, InflowSource::Generated, progress)?;
     progress.check()?;
+    let mut warnings = scenario_warnings(s)?;
+    windtrain_study::warnings::merge_warnings(&mut warnings, gearbox_torque_warning(s)?);
+    windtrain_study::warnings::merge_warnings(&mut warnings, run.warnings.iter().cloned());
     let ts = &run.series;
     let t_start = ts.time_s.first().copied().unwrap_or(0.0);
     let time: Vec<f64> = ts.time_s.iter().map(|t| t - t_start).collect();
@@ -470,7 +513,8 @@ pub fn run_case(
             ldd,
             k_gamma_sun_planet,
             k_gamma_ring_planet,
-            warnings: scenario_warnings(s)?,
+            case_hash: file.case_hash.clone(),
+            warnings,
         },
         timing,
     ))
@@ -496,9 +540,9 @@ pub fn manifest_path(dir: &Path) -> PathBuf {
     dir.join("campaign.json")
 }
 
-/// Path of the result of case `id` under `dir`.
-pub fn result_path(dir: &Path, id: &str) -> PathBuf {
-    dir.join("cases").join(format!("{id}.json"))
+/// Path of the result of case `id` under `dir` (the id checked: a name, not a path).
+pub fn result_path(dir: &Path, id: &str) -> Result<PathBuf, StudyError> {
+    crate::folder::id_path(dir, "cases", id, ".json")
 }
 
 /// Read the manifest of `dir`.
@@ -510,10 +554,34 @@ pub fn read_manifest(dir: &Path) -> Result<Manifest, StudyError> {
             format!("{e} (is this a campaign folder? `windtrain campaign` or `plan` writes it)"),
         )
     })?;
-    serde_json::from_str(&text).map_err(|e| StudyError::Resume {
+    let m: Manifest = serde_json::from_str(&text).map_err(|e| StudyError::Resume {
         path: path.display().to_string(),
         message: format!("not a campaign manifest ({e})"),
-    })
+    })?;
+    for (i, c) in m.cases.iter().enumerate() {
+        crate::folder::check_case_id(
+            &c.id,
+            &path.display().to_string(),
+            &format!("cases[{i}].id"),
+        )?;
+    }
+    Ok(m)
+}
+
+/// The campaign a manifest describes, resolved again from its embedded configuration; its hash
+/// must be the manifest's (else the manifest was edited).
+pub fn manifest_campaign(dir: &Path, m: &Manifest) -> Result<ResolvedCampaign, StudyError> {
+    let c = m.config.resolve(None)?;
+    if c.hash != m.hash {
+        return Err(StudyError::Resume {
+            path: manifest_path(dir).display().to_string(),
+            message: format!(
+                "the manifest's configuration hashes to {}, not to its hash {}: the file was edited; plan the campaign again",
+                c.hash, m.hash
+            ),
+        });
+    }
+    Ok(c)
 }
 
 /// Prepare `dir` for the campaign: write its manifest, or check that the manifest there is the
@@ -545,6 +613,7 @@ pub fn prepare_folder(
                 message: "the folder holds a different campaign (its hash differs); use another --out folder or --overwrite to replace it".into(),
             });
         }
+        crate::folder::refuse_live_claims(dir, "--overwrite")?;
         for sub in ["cases", "plan", "timing", "results"] {
             let d = dir.join(sub);
             if d.exists() {
@@ -563,50 +632,112 @@ pub fn prepare_folder(
 
 /// Write the campaign's manifest and one case file per case under `dir/plan/`; returns the case
 /// file paths in case order.
+/// The folder is locked while it is written (`crate::folder`).
 pub fn plan(c: &ResolvedCampaign, dir: &Path, overwrite: bool) -> Result<Vec<PathBuf>, StudyError> {
+    let lock = crate::folder::lock_folder(dir, &c.hash, overwrite)?;
     prepare_folder(c, dir, overwrite)?;
-    case_files(c)?
+    let paths = case_files(c)?
         .iter()
         .map(|f| {
-            let p = plan_path(dir, &f.case.id);
+            let p = plan_path(dir, &f.case.id)?;
             write_json(&p, f)?;
             Ok(p)
         })
-        .collect()
+        .collect::<Result<Vec<_>, StudyError>>()?;
+    lock.finish_written().map_err(crate::folder::outdir_error)?;
+    Ok(paths)
 }
 
 /// A finished result of `file`'s case in `dir`, if there is one of the same campaign and case.
 pub fn finished(dir: &Path, file: &CaseFile) -> Option<CaseResult> {
-    let text = std::fs::read_to_string(result_path(dir, &file.case.id)).ok()?;
+    let text = std::fs::read_to_string(result_path(dir, &file.case.id).ok()?).ok()?;
     let r: CaseResult = serde_json::from_str(&text).ok()?;
-    (r.format == CASE_RESULT_FORMAT && r.campaign_hash == file.campaign_hash && r.case == file.case)
+    (r.format == CASE_RESULT_FORMAT
+        && r.campaign_hash == file.campaign_hash
+        && r.case == file.case
+        && r.case_hash == file.case_hash)
         .then_some(r)
 }
 
+/// Refuse a case file that is not the campaign's: its content against its own hash, and, when
+/// `dir` has a manifest, its campaign hash, its case spec against the manifest's case of that
+/// index, and its whole content against the case file the manifest's campaign gives for it.
+pub fn check_case_file(file: &CaseFile, dir: &Path) -> Result<(), StudyError> {
+    let src = format!("case {}", file.case.id);
+    crate::folder::check_case_id(&file.case.id, &src, "case.id")?;
+    let refuse = |path: String, message: String| Err(StudyError::Resume { path, message });
+    if super::plan::case_hash(file)? != file.case_hash {
+        return refuse(
+            src,
+            format!(
+                "its content does not match its case_hash {}: the scenario, the case or the analysis settings were edited after `plan`",
+                file.case_hash
+            ),
+        );
+    }
+    if !manifest_path(dir).exists() {
+        return Ok(());
+    }
+    let mp = manifest_path(dir).display().to_string();
+    let m = read_manifest(dir)?;
+    if m.hash != file.campaign_hash {
+        return refuse(
+            mp,
+            format!(
+                "the folder holds campaign {} but the case file belongs to campaign {}",
+                m.hash, file.campaign_hash
+            ),
+        );
+    }
+    if m.cases.get(file.case.index) != Some(&file.case) {
+        return refuse(
+            mp,
+            format!(
+                "case {} (index {}) is not the manifest's case of that index: the case file was edited",
+                file.case.id, file.case.index
+            ),
+        );
+    }
+    let c = manifest_campaign(dir, &m)?;
+    let expected = super::plan::case_file(&c, file.case.clone())?;
+    if expected.case_hash != file.case_hash {
+        return refuse(
+            mp,
+            format!(
+                "the scenario or analysis of case {} is not the one the campaign gives it (case hash {} against {}): the case file was edited; plan the campaign again",
+                file.case.id, file.case_hash, expected.case_hash
+            ),
+        );
+    }
+    Ok(())
+}
+
 /// Run one case file into `dir/cases/` (a finished result of the same case is kept, unless
-/// `force`). A folder whose manifest belongs to another campaign is refused.
+/// `force`), under a claim on the case (`crate::folder`): a case file that is not the folder's
+/// campaign's ([`check_case_file`]) is refused, and so is a case another live process computes.
 pub fn run_case_into(
     file: &CaseFile,
     dir: &Path,
     force: bool,
     progress: &Progress,
 ) -> Result<(CaseResult, bool), StudyError> {
-    if manifest_path(dir).exists() {
-        let m = read_manifest(dir)?;
-        if m.hash != file.campaign_hash {
-            return Err(StudyError::Resume {
-                path: manifest_path(dir).display().to_string(),
-                message: format!(
-                    "the folder holds campaign {} but the case file belongs to campaign {}",
-                    m.hash, file.campaign_hash
-                ),
-            });
-        }
-    }
+    check_case_file(file, dir)?;
     if !force && let Some(r) = finished(dir, file) {
         return Ok((r, false));
     }
-    let err_path = error_path(dir, &file.case.id);
+    let claim = crate::folder::claim_case(dir, &file.campaign_hash, &file.case.id)?;
+    // A rival may have finished it while this process waited for the claim.
+    if !force && let Some(r) = finished(dir, file) {
+        return Ok((r, false));
+    }
+    let out = run_claimed(file, dir, progress);
+    drop(claim);
+    out.map(|r| (r, true))
+}
+
+/// Run a case whose folder or claim this process holds, writing its result or failure record.
+fn run_claimed(file: &CaseFile, dir: &Path, progress: &Progress) -> Result<CaseResult, StudyError> {
+    let err_path = error_path(dir, &file.case.id)?;
     let (r, timing) = match run_case(file, progress) {
         Ok(x) => x,
         Err(e) if e.ends_a_sweep() => return Err(e),
@@ -624,15 +755,12 @@ pub fn run_case_into(
             return Err(e);
         }
     };
-    write_json(&result_path(dir, &file.case.id), &r)?;
-    write_json(
-        &dir.join("timing").join(format!("{}.json", file.case.id)),
-        &timing,
-    )?;
+    write_json(&result_path(dir, &file.case.id)?, &r)?;
+    write_json(&crate::folder::timing_path(dir, &file.case.id)?, &timing)?;
     if err_path.exists() {
         std::fs::remove_file(&err_path).map_err(|e| StudyError::io(&err_path, e))?;
     }
-    Ok((r, true))
+    Ok(r)
 }
 
 /// What a running campaign shows: cases done and total, the cases being run, time left.
@@ -737,6 +865,8 @@ pub fn run_campaign(
     progress: &Progress,
     status: &CampaignStatus,
 ) -> Result<super::collect::CampaignResults, StudyError> {
+    let lock = crate::folder::lock_folder(dir, &c.hash, overwrite)?;
+    crate::folder::refuse_live_claims(dir, "this campaign")?;
     prepare_folder(c, dir, overwrite)?;
     let files = case_files(c)?;
     status.total.store(files.len(), Ordering::Relaxed);
@@ -760,7 +890,7 @@ pub fn run_campaign(
         .try_for_each(|f| -> Result<(), StudyError> {
             progress.check()?;
             status.set_running(&f.case.id, true);
-            let r = run_case_into(f, dir, true, progress);
+            let r = run_claimed(f, dir, progress);
             status.set_running(&f.case.id, false);
             match r {
                 Ok(_) => {
@@ -790,5 +920,7 @@ pub fn run_campaign(
             ),
         });
     }
-    super::collect::collect_with(dir, allow_incomplete)
+    let r = super::collect::collect_unlocked(dir, allow_incomplete)?;
+    lock.finish_written().map_err(crate::folder::outdir_error)?;
+    Ok(r)
 }

@@ -208,6 +208,7 @@ fn lifetime_del_from_damage_sums_equals_the_one_from_cycles() {
         },
         k_gamma_sun_planet: empty_kg(),
         k_gamma_ring_planet: empty_kg(),
+        case_hash: String::new(),
         warnings: vec![],
     };
     let cases = vec![mk("a", &x1, 19.99, 1000.0), mk("b", &x2, 14.99, 350.0)];
@@ -450,6 +451,8 @@ fn failed_cases_are_recorded_the_others_go_on_and_collect_names_them() {
     base.wind.grid_ny = 8;
     base.wind.grid_nz = 8;
     base.gear_solver.step_s = Some(UNSTABLE_STEP_S);
+    // (the RK4 step: the campaign's default exact integrator has no stability limit)
+    base.gear_solver.integrator = windtrain_gear::GearIntegrator::Rk4;
     cfg.base = Some(super::config::BaseScenario::Embedded(
         base.to_value().unwrap(),
     ));
@@ -488,16 +491,30 @@ fn failed_cases_are_recorded_the_others_go_on_and_collect_names_them() {
     let c = small();
     let split = dir.0.join("split");
     let files = plan(&c, &split, false).unwrap();
+    // (An edited case file is refused by a folder with a manifest, issue 21: the broken one
+    // runs in a folder of its own, which records the failure, and the record is moved over.)
+    let lone = dir.0.join("lone");
     for f in &files {
         let mut cf = read_case_file(f).unwrap();
         let broken = cf.case.id == "b00-y00-s01";
-        if broken {
+        let into = if broken {
             cf.scenario.gear_solver.step_s = Some(UNSTABLE_STEP_S);
-        }
-        let r = run_case_into(&cf, &split, false, &Progress::new());
+            cf.scenario.gear_solver.integrator = windtrain_gear::GearIntegrator::Rk4;
+            cf.case_hash = super::plan::case_hash(&cf).unwrap();
+            assert!(run_case_into(&cf, &split, false, &Progress::new()).is_err());
+            &lone
+        } else {
+            &split
+        };
+        let r = run_case_into(&cf, into, false, &Progress::new());
         assert_eq!(r.is_err(), broken, "{}", cf.case.id);
     }
-    assert!(split.join("cases/b00-y00-s01.error.json").exists());
+    assert!(lone.join("cases/b00-y00-s01.error.json").exists());
+    std::fs::rename(
+        lone.join("cases/b00-y00-s01.error.json"),
+        split.join("cases/b00-y00-s01.error.json"),
+    )
+    .unwrap();
     let e = collect(&split).unwrap_err().to_string();
     assert!(
         e.contains("1 of 4 cases failed: b00-y00-s01 (gear stage"),
