@@ -304,6 +304,7 @@ pub fn parse_binary(bytes: &[u8], path: &str) -> Result<OpenFastOutput, OpenFast
             )));
         }
     }
+    let at_col = c.pos;
     let time_s: Vec<f64> = if id == WITH_TIME {
         // a = TimeScl, b = TimeOff; time = (packed - TimeOff) / TimeScl.
         if !(a.is_finite() && a != 0.0 && b.is_finite()) {
@@ -313,34 +314,11 @@ pub fn parse_binary(bytes: &[u8], path: &str) -> Result<OpenFastOutput, OpenFast
                 message: format!("time scaling TimeScl = {a}, TimeOff = {b} is unusable"),
             });
         }
-        let at_col = c.pos;
-        let t: Vec<f64> = (0..nt)
+        (0..nt)
             .map(|_| Ok((f64::from(c.i32("time")?) - b) / a))
-            .collect::<Result<_, OpenFastError>>()?;
-        if let Some(k) = (1..t.len()).find(|&k| t[k] <= t[k - 1]) {
-            return Err(OpenFastError::Binary {
-                path: path.into(),
-                offset: (at_col + 4 * k) as u64,
-                message: format!(
-                    "time column: sample {k} at {} s does not follow sample {} at {} s \
-                     (times must increase)",
-                    t[k],
-                    k - 1,
-                    t[k - 1]
-                ),
-            });
-        }
-        t
+            .collect::<Result<_, OpenFastError>>()?
     } else {
-        // a = TimeOut1, b = TimeIncr (a zero or negative step was reported without the file,
-        // review defect 18).
-        if nt > 1 && b.is_finite() && b <= 0.0 {
-            return Err(OpenFastError::Binary {
-                path: path.into(),
-                offset: (at_time + 8) as u64,
-                message: format!("TimeIncr = {b} s must be positive (times must increase)"),
-            });
-        }
+        // a = TimeOut1, b = TimeIncr.
         (0..nt).map(|k| a + b * k as f64).collect()
     };
     // Non-finite time scaling (or a TimeScl so small the division overflows) gave NaN or
@@ -352,6 +330,27 @@ pub fn parse_binary(bytes: &[u8], path: &str) -> Result<OpenFastOutput, OpenFast
             message: format!(
                 "time of sample {k} is {} s: the time scaling ({a}, {b}) is unusable",
                 time_s[k]
+            ),
+        });
+    }
+    // Times that repeat or step back (a zero or negative TimeIncr, one too small to move past
+    // TimeOut1 in f64, an unordered packed column) were reported without the file as a torque
+    // series error (reliability review, defect 18).
+    if let Some(k) = (1..nt).find(|&k| time_s[k] <= time_s[k - 1]) {
+        let (offset, field) = if id == WITH_TIME {
+            (at_col + 4 * k, "time column".to_string())
+        } else {
+            (at_time + 8, format!("TimeIncr = {b} s (TimeOut1 = {a} s)"))
+        };
+        return Err(OpenFastError::Binary {
+            path: path.into(),
+            offset: offset as u64,
+            message: format!(
+                "{field}: sample {k} at {} s does not follow sample {} at {} s (times must \
+                 increase)",
+                time_s[k],
+                k - 1,
+                time_s[k - 1]
             ),
         });
     }
