@@ -246,6 +246,8 @@ impl OutDir {
                     .to_string_lossy()
                     .into_owned()
             })
+            // Only paths inside the folder are recorded (the next open refuses any other).
+            .filter(|f| is_plain_relative(f))
             .collect();
         let same = self.previous.as_ref().is_some_and(|p| {
             p.kind == self.manifest.kind && p.scenario_hash == self.manifest.scenario_hash
@@ -593,6 +595,16 @@ mod tests {
     #[test]
     fn manifest_entries_outside_the_folder_are_never_removed() {
         assert!(is_plain_relative("cases/case-0001.json"));
+        // A file outside passed to finish is not recorded, so the folder stays openable.
+        let d = scratch("outside");
+        let o = OutDir::open(&d, "run", "aaaa", false).unwrap();
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(d.join("a.csv"), "x").unwrap();
+        o.finish(&[d.join("a.csv"), PathBuf::from("/tmp/elsewhere.csv")])
+            .unwrap();
+        let m = read_manifest(&d).unwrap().unwrap();
+        assert_eq!(m.files, vec!["a.csv".to_string()]);
+        OutDir::open(&d, "run", "aaaa", false).unwrap();
         assert!(!is_plain_relative("../x"));
         assert!(!is_plain_relative("/etc/passwd"));
     }
