@@ -254,6 +254,7 @@ fn run_from(result: &Bound<'_, PyAny>) -> PyResult<RunResult> {
         thrust_n: vec_item(&a, "thrust_n", "aero")?,
         power_w: vec_item(&a, "power_w", "aero")?,
         hub_mean_speed_m_s: a.getattr("hub_mean_speed_m_s")?.extract()?,
+        ..AeroSeries::default()
     };
     let g = result.getattr("gear")?;
     let units = g.getattr("displacement_units")?;

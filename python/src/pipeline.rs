@@ -145,6 +145,7 @@ fn aero_from(obj: &Bound<'_, PyAny>) -> PyResult<AeroSeries> {
                 format!("aero.hub_mean_speed_m_s must be a number (m/s): {e}"),
             )
         })?,
+        ..AeroSeries::default()
     })
 }
 

@@ -638,6 +638,8 @@ impl OpenFastOutput {
             time_s: t.clone(),
             azimuth_rad,
             hub_torque_n_m: torque,
+            shaft_torque_n_m: Vec::new(),
+            rotor_speed_rad_s: omega,
             blade_torque_n_m: Vec::new(),
             thrust_n,
             power_w,

@@ -24,8 +24,18 @@ pub struct AeroSeries {
     pub time_s: Vec<f64>,
     /// Azimuth of blade 1, rad (0 = pointing up).
     pub azimuth_rad: Vec<f64>,
-    /// Aerodynamic torque about the rotor axis, N m (the gearbox's input torque).
+    /// Aerodynamic torque about the rotor axis, N m (the gearbox's input torque at prescribed
+    /// speed; an OpenFAST record's RotTorq).
     pub hub_torque_n_m: Vec<f64>,
+    /// Low-speed-shaft torque at the rotor (OpenFAST RotTorq), N m, of a controlled run: the
+    /// aerodynamic torque less what the rotor's inertia and the drivetrain spring take; the
+    /// gearbox is driven by it when present. Empty at prescribed speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub shaft_torque_n_m: Vec<f64>,
+    /// Rotor speed per sample, rad/s, when it is a degree of freedom (a controlled run, or an
+    /// OpenFAST record's RotSpeed): the carrier turns at its mean. Empty at prescribed speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub rotor_speed_rad_s: Vec<f64>,
     /// Torque of each blade, `[blade][sample]`, N m.
     pub blade_torque_n_m: Vec<Vec<f64>>,
     /// Rotor thrust, N.
@@ -280,10 +290,18 @@ fn aero_stage_warned(
     let ts = run.series;
     // The gearbox run starts at t = 0: shift the rotor's inflow time by its start time.
     let t_start = ts.time_s.first().copied().unwrap_or(0.0);
+    // A controlled run (its shaft modelled) drives the gear with the shaft torque at its speed.
+    let controlled = !ts.shaft_torque_n_m.is_empty();
     let series = AeroSeries {
         time_s: ts.time_s.iter().map(|t| t - t_start).collect(),
         azimuth_rad: ts.azimuth_rad,
         hub_torque_n_m: ts.hub_torque_n_m,
+        shaft_torque_n_m: ts.shaft_torque_n_m,
+        rotor_speed_rad_s: if controlled {
+            ts.rotor_speed_series_rad_s
+        } else {
+            Vec::new()
+        },
         blade_torque_n_m: ts.blade_torque_n_m,
         thrust_n: ts.rotor_thrust_n,
         power_w: ts.power_w,
@@ -292,7 +310,38 @@ fn aero_stage_warned(
     Ok((series, run.timing_s, run.warnings))
 }
 
-/// Run the gear stage of `scenario` driven by the hub torque of `aero`. Load sharing comes from
+/// The torque that drives the gearbox's carrier: the low-speed-shaft torque of a controlled run
+/// (what the rotor inertia and the drivetrain spring pass on), else the hub torque (prescribed
+/// speed, where the two are equal, or an OpenFAST record's RotTorq). N m.
+pub fn gear_input_torque(aero: &AeroSeries) -> &[f64] {
+    if aero.shaft_torque_n_m.is_empty() {
+        &aero.hub_torque_n_m
+    } else {
+        &aero.shaft_torque_n_m
+    }
+}
+
+/// The carrier speed of a run whose rotor speed is a degree of freedom: the mean of its rotor
+/// speed, rpm (`None` at prescribed speed, where the scenario's `turbine.rotor_speed_rpm` holds).
+/// The gear model's mesh frequency and error phases turn at this one speed (docs/model.md,
+/// "The gearbox in the drivetrain").
+pub fn carrier_speed_of(aero: &AeroSeries) -> Result<Option<f64>, StudyError> {
+    let w = &aero.rotor_speed_rad_s;
+    if w.is_empty() {
+        return Ok(None);
+    }
+    let mean = w.iter().sum::<f64>() / w.len() as f64;
+    if !mean.is_finite() || mean <= 0.0 {
+        return Err(StudyError::Data(format!(
+            "the rotor speed of the aero series has mean {mean} rad/s: the carrier cannot turn \
+             at it (rotor_speed_rad_s must be positive and finite)"
+        )));
+    }
+    Ok(Some(mean * 60.0 / std::f64::consts::TAU))
+}
+
+/// Run the gear stage of `scenario` driven by `aero` ([`gear_input_torque`], at
+/// [`carrier_speed_of`] when the rotor speed is free). Load sharing comes from
 /// the gear stage (every integration step); the recorder keeps only the mesh forces, sl_i(t) and
 /// the central members' axial and torsional displacements.
 pub fn gear_stage(
@@ -300,11 +349,15 @@ pub fn gear_stage(
     aero: &AeroSeries,
     progress: &Progress,
 ) -> Result<GearSeries, StudyError> {
-    let cfg = scenario.stage_configs()?;
+    let mut cfg = scenario.stage_configs()?;
+    if let Some(rpm) = carrier_speed_of(aero)? {
+        cfg.gearbox.carrier_speed_rpm = rpm;
+        cfg.gearbox.validate()?;
+    }
     let model = windtrain_gear::GearModel::new(&cfg.gearbox)?;
     let mut torque = windtrain_gear::TorqueSeries {
         time_s: aero.time_s.clone(),
-        torque_n_m: aero.hub_torque_n_m.clone(),
+        torque_n_m: gear_input_torque(aero).to_vec(),
     };
     // A series from outside (Python's gear_stage, sweep(aero=...)) may start late or end early.
     let fit = fit_external_torque(

@@ -4,6 +4,7 @@
 //! one file. A new test file goes in this folder with a `mod` line below.
 
 mod calibrate;
+mod drivetrain_gear;
 mod end_to_end;
 mod exact_gear;
 mod frontends;
