@@ -504,13 +504,26 @@ fn dof_unit(name: &str) -> &'static str {
 }
 
 /// "N RK4 steps of h s (stability limit ...)" or "N exact-discretisation steps of h s (...)".
-fn steps_line(run: &GearRun) -> String {
+fn steps_line(run: &GearRun, requested: windtrain_gear::GearIntegrator) -> String {
+    let line = steps_of(run);
+    if requested == windtrain_gear::GearIntegrator::Auto {
+        let why = match run.integrator {
+            windtrain_gear::GearIntegrator::Exact => "the model is linear and time-invariant",
+            _ => "an option makes the model time-varying or nonlinear",
+        };
+        return format!("{line}; integrator \"auto\" chose it: {why}");
+    }
+    line
+}
+
+/// The step count and kind of the integrator that ran.
+fn steps_of(run: &GearRun) -> String {
     match run.integrator {
         windtrain_gear::GearIntegrator::Exact => format!(
             "{} exact-discretisation steps of {:.4e} s (no stability limit applies)",
             run.step_count, run.step_s
         ),
-        windtrain_gear::GearIntegrator::Rk4 => format!(
+        _ => format!(
             "{} RK4 steps of {:.4e} s (stability limit {})",
             run.step_count,
             run.step_s,
@@ -644,7 +657,7 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
         "simulated {:.3} s in {:.2} s wall: {}\n{}\nwrote {}",
         run.time_s.last().copied().unwrap_or(0.0),
         wall,
-        steps_line(&run),
+        steps_line(&run, sim.integrator),
         sl_line(&run),
         a.out.display()
     );

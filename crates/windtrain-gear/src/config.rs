@@ -749,6 +749,10 @@ pub enum GearIntegrator {
     /// step resolves the output and the mesh harmonics, not the stiffest mode. Refuses the
     /// options it cannot represent exactly (see `crate::discrete::exact_unsupported`).
     Exact,
+    /// The exact discretisation wherever it is valid (no option `exact_unsupported` names), RK4
+    /// where not; the run's `integrator` says which ran. Not the default (it changes results
+    /// at the 1e-6 level against RK4's).
+    Auto,
 }
 
 /// Time-integration settings of [`crate::simulate()`].

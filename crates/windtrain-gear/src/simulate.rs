@@ -990,7 +990,12 @@ pub fn integrate<R: Recorder>(
     sim.validate()?;
     torque.check()?;
     check_torque_bound(model, torque)?;
-    if sim.integrator == crate::GearIntegrator::Exact {
+    let exact = match sim.integrator {
+        crate::GearIntegrator::Exact => true,
+        crate::GearIntegrator::Auto => crate::discrete::exact_unsupported(model).is_none(),
+        crate::GearIntegrator::Rk4 => false,
+    };
+    if exact {
         return crate::discrete::integrate_exact(model, torque, sim, progress, initial, recorder);
     }
     let n = model.dofs();

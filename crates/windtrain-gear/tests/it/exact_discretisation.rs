@@ -535,3 +535,35 @@ fn the_refined_maximum_agrees_with_a_fine_rk4_on_a_stiff_set() {
     assert!(a.global.rp_left > 1.1, "the case must share unequally");
     assert!(worst < 1e-7, "{worst}");
 }
+
+#[test]
+fn auto_picks_exact_where_valid_and_rk4_where_not() {
+    // `integrator = "auto"`: the linear constant-stiffness model runs the exact discretisation
+    // (bit-identical to asking for it), contact loss runs RK4 (bit-identical to asking for it),
+    // and the run says which.
+    let torque = TorqueSeries::constant(1e6);
+    let sim = |integrator| GearSimConfig {
+        duration_s: 0.3,
+        transient_s: 0.1,
+        integrator,
+        ..Default::default()
+    };
+    let lin = GearModel::new(&GearboxConfig::default()).unwrap();
+    let a = simulate(&lin, &torque, &sim(GearIntegrator::Auto), &Progress::new()).unwrap();
+    let e = simulate(&lin, &torque, &sim(GearIntegrator::Exact), &Progress::new()).unwrap();
+    assert_eq!(a.integrator, GearIntegrator::Exact);
+    assert_eq!(a.global, e.global);
+    let nl = GearModel::new(&GearboxConfig {
+        contact_loss: true,
+        ..Default::default()
+    })
+    .unwrap();
+    let a = simulate(&nl, &torque, &sim(GearIntegrator::Auto), &Progress::new()).unwrap();
+    let r = simulate(&nl, &torque, &sim(GearIntegrator::Rk4), &Progress::new()).unwrap();
+    assert_eq!(a.integrator, GearIntegrator::Rk4);
+    assert_eq!(a.global, r.global);
+    assert_eq!(
+        serde_json::to_value(GearIntegrator::Auto).unwrap(),
+        serde_json::json!("auto")
+    );
+}
