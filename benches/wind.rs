@@ -1,8 +1,9 @@
 //! Criterion benches of the wind stage (figures in docs/performance.md).
 //!
 //! - full fields, 32x32, 600 s at 0.1 s (the reference case; 3000 frequencies): Kronecker path
-//!   (paper spectrum + paper-product coherence) on 1 thread and on all threads; circulant path
-//!   (IEC class A + IEC coherence) on all threads;
+//!   (paper spectrum + paper-product coherence) on 1 thread and on 2 threads; circulant path
+//!   (IEC class A + IEC coherence) on 2 threads (the targets of docs/performance.md are for
+//!   2 cores, so the thread count is fixed rather than the machine's);
 //! - short variants (32x32, 60 s) of the same, cheap enough to run often;
 //! - cost of one frequency line at 0.1 Hz and 5 Hz for the dense, Kronecker and circulant paths
 //!   (the subnormal check: 5 Hz must not cost more than 1.5x 0.1 Hz).
@@ -50,8 +51,8 @@ fn fields(c: &mut Criterion) {
     if !quick {
         cases.extend([
             ("kronecker_600s_1thread", paper(600.0), Some(1)),
-            ("kronecker_600s", paper(600.0), None),
-            ("circulant_iec_600s", iec(600.0), None),
+            ("kronecker_600s", paper(600.0), Some(2)),
+            ("circulant_iec_600s", iec(600.0), Some(2)),
         ]);
     }
     for (name, cfg, threads) in cases {

@@ -58,7 +58,9 @@ fn cancel_mid_line_stops_the_dense_factorisation() {
 fn a_cancelled_request_stops_the_inverse_fft_of_a_long_field() {
     // Kronecker lines are cheap; the inverse FFTs per point and the transposition are the bulk
     // of a long field. Cancel once the spectral stage is done (done = lines): the FFT stage
-    // checks per point, so it never completes a component (it would add one unit each).
+    // checks per block of 8 points (8 FFTs of nt samples, a few ms; it was per point, but a block
+    // shares its cache lines of coefficients), so it never completes a component (it would add
+    // one unit each).
     let cfg = WindConfig {
         grid_ny: 16,
         grid_nz: 16,
