@@ -8,7 +8,7 @@
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
-use windtrain_core::Progress;
+use windtrain_core::{Progress, Validate};
 
 use crate::error::StudyError;
 pub use crate::loadsharing::GlobalLoadSharing;

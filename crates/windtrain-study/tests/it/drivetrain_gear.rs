@@ -44,7 +44,7 @@ fn a_controlled_run_drives_the_gear_with_the_shaft_torque_at_its_speed() {
     let rpm = carrier_speed_of(&controlled).unwrap().unwrap();
     assert!((rpm - omega * 60.0 / std::f64::consts::TAU).abs() < 1e-12);
     let mut prescribed_s = s.clone();
-    prescribed_s.turbine.rotor_speed_rpm = rpm;
+    prescribed_s.turbine.rotor_speed_rpm = Some(rpm);
     let prescribed = AeroSeries {
         hub_torque_n_m: shaft,
         shaft_torque_n_m: Vec::new(),
