@@ -173,8 +173,12 @@ pub fn run(mut a: RunArgs) -> CliResult {
     dir.finish(&files)?;
     let ls = &result.load_sharing;
     let summary = windtrain_study::RunSummary::of(&result)?;
+    let whole = windtrain_paper::sharing::WholePlanet::of(&result.planet_sharing);
     let text = format!(
-        "SL_rp^L {:.4}  SL_rp^R {:.4}  SL_sp^L {:.4}  SL_sp^R {:.4}  (window {:.2}..{:.2} s)\n\
+        "SL_rp^L {:.4}  SL_rp^R {:.4}  SL_sp^L {:.4}  SL_sp^R {:.4}  (per helix half, eqs. 39-40; \
+         window {:.2}..{:.2} s)\n\
+         K_gamma {:.4} (IEC 61400-4, whole planet: SL rp {:.4}, sp {:.4}); helix split rp {} sp {} \
+         (% of a planet's mesh load on one helix, worst instant)\n\
          wall time {:.2} s (wind {:.2} s, aero {:.2} s, gear {:.2} s); {} files in {}",
         ls.rp_left.global_sl,
         ls.rp_right.global_sl,
@@ -182,6 +186,11 @@ pub fn run(mut a: RunArgs) -> CliResult {
         ls.sp_right.global_sl,
         ls.rp_left.window_start_s,
         ls.rp_left.window_end_s,
+        whole.k_gamma,
+        whole.sl.ring_planet,
+        whole.sl.sun_planet,
+        whole.ring_split_text(),
+        windtrain_paper::sharing::split_text(&whole.helix_left_share.sun_planet),
         t0.elapsed().as_secs_f64(),
         result.timing_s.wind_s,
         result.timing_s.aero_s,

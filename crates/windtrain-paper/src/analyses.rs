@@ -27,9 +27,14 @@ use crate::contribution::{
     ContributionRates, PerFactor, RemovalRuns, contribution_rates_paper, contribution_rates_robust,
     integrated_shares, rate_of_change,
 };
+use crate::sharing::{WholePlanet, tensile_output_samples};
+use windtrain_aero::control::ControlMode;
+use windtrain_aero::{OperatingPoint, steady_point};
 use windtrain_study::error::StudyError;
 use windtrain_study::loadsharing::{PerMesh, PerMeshSide, Spread, spread};
-use windtrain_study::pipeline::{AeroSeries, RunResult, aero_stage, gear_stage, run_scenario};
+use windtrain_study::pipeline::{
+    AeroSeries, InflowSource, RunResult, aero_stage, gear_stage, rotor_run, run_scenario,
+};
 use windtrain_study::scenario::Scenario;
 use windtrain_study::sweep::{SweepCase, check_base, run_sweep};
 
@@ -208,8 +213,38 @@ pub struct GridCase {
     pub sl: Option<PerMeshSide<f64>>,
     /// K_gamma, whole planet (None if the case failed).
     pub k_gamma: Option<f64>,
+    /// Whole-planet SL, K_gamma and helix split (None if the case failed).
+    #[serde(default)]
+    pub whole: Option<WholePlanet>,
+    /// Output samples of the window with a pulling mesh (None if the case failed).
+    #[serde(default)]
+    pub tensile_output_samples: Option<usize>,
     /// The failure (for example an unstable step), if any.
     pub error: Option<String>,
+}
+
+impl GridCase {
+    /// The case of a gear run that completed.
+    fn of(g: &windtrain_study::pipeline::GearSeries, transient_s: f64) -> GridCase {
+        GridCase {
+            sl: Some(g.load_sharing.map(|w| w.global_sl)),
+            k_gamma: Some(g.planet_sharing.k_gamma),
+            whole: Some(WholePlanet::of(&g.planet_sharing)),
+            tensile_output_samples: Some(tensile_output_samples(g, transient_s)),
+            error: None,
+        }
+    }
+
+    /// The case of a run that failed on its own.
+    fn failed(e: &StudyError) -> GridCase {
+        GridCase {
+            sl: None,
+            k_gamma: None,
+            whole: None,
+            tensile_output_samples: None,
+            error: Some(e.to_string()),
+        }
+    }
 }
 
 /// Global SL over a grid of two support stiffnesses (figs 12-15).
@@ -234,6 +269,12 @@ pub struct StiffnessGrid {
     /// K_gamma (whole planet), `[y][x]`; NaN where the case failed.
     #[serde(default)]
     pub k_gamma: Vec<Vec<f64>>,
+    /// Whole-planet SL of the ring-planet meshes, `[y][x]`; NaN where the case failed.
+    #[serde(default)]
+    pub whole_planet_sl_rp: Vec<Vec<f64>>,
+    /// Whole-planet SL of the sun-planet meshes, `[y][x]`; NaN where the case failed.
+    #[serde(default)]
+    pub whole_planet_sl_sp: Vec<Vec<f64>>,
     /// Cases that failed, with the reason.
     pub failed: Vec<String>,
     /// Number of failed cases (NaN in every grid).
@@ -297,17 +338,9 @@ pub fn stiffness_grid(
     let results: Vec<GridCase> = run_sweep(&cases, dir, resume, progress, |case, _| {
         let sc = s.with_values(&case.values)?;
         match gear_stage(&sc, &aero, &Progress::new()) {
-            Ok(g) => Ok(GridCase {
-                sl: Some(g.load_sharing.map(|w| w.global_sl)),
-                k_gamma: Some(g.planet_sharing.k_gamma),
-                error: None,
-            }),
+            Ok(g) => Ok(GridCase::of(&g, sc.simulation.transient_s)),
             Err(e) if is_fatal(&e) => Err(e),
-            Err(e) => Ok(GridCase {
-                sl: None,
-                k_gamma: None,
-                error: Some(e.to_string()),
-            }),
+            Err(e) => Ok(GridCase::failed(&e)),
         }
     })?;
     let nx = x_n_per_m.len();
@@ -336,6 +369,8 @@ pub fn stiffness_grid(
         sl_sp_left: grid(&|c| c.sl.map(|v| v.sp_left)),
         sl_sp_right: grid(&|c| c.sl.map(|v| v.sp_right)),
         k_gamma: grid(&|c| c.k_gamma),
+        whole_planet_sl_rp: grid(&|c| c.whole.map(|w| w.sl.ring_planet)),
+        whole_planet_sl_sp: grid(&|c| c.whole.map(|w| w.sl.sun_planet)),
         failed_count: results.iter().filter(|r| r.error.is_some()).count(),
         failed,
         case_duration_s: s.simulation.duration_s,
@@ -594,6 +629,12 @@ pub struct OneFactorRow {
     /// K_gamma (whole planet).
     #[serde(default)]
     pub k_gamma: Option<f64>,
+    /// Whole-planet SL, K_gamma and helix split.
+    #[serde(default)]
+    pub whole: Option<WholePlanet>,
+    /// Output samples of the window with a pulling mesh.
+    #[serde(default)]
+    pub tensile_output_samples: Option<usize>,
     /// Mean hub torque over the window, N m.
     pub mean_hub_torque_n_m: Option<f64>,
     /// The failure, if any.
@@ -655,6 +696,11 @@ pub fn one_factor_table(
                     peak_to_peak: Some(ls.map(|w| w.peak_to_peak)),
                     whole_planet_sl: Some(r.planet_sharing.whole_planet.map(|w| w.global_sl)),
                     k_gamma: Some(r.planet_sharing.k_gamma),
+                    whole: Some(WholePlanet::of(&r.planet_sharing)),
+                    tensile_output_samples: Some(tensile_output_samples(
+                        &r.gear,
+                        sc.simulation.transient_s,
+                    )),
                     mean_hub_torque_n_m: Some(window_mean(
                         &r.aero.time_s,
                         &r.aero.hub_torque_n_m,
@@ -670,6 +716,8 @@ pub fn one_factor_table(
                 peak_to_peak: None,
                 whole_planet_sl: None,
                 k_gamma: None,
+                whole: None,
+                tensile_output_samples: None,
                 mean_hub_torque_n_m: None,
                 error: Some(e.to_string()),
             }),
@@ -717,12 +765,22 @@ pub struct SeedSpread {
     /// K_gamma (whole planet) per seed.
     #[serde(default)]
     pub k_gamma_per_seed: Vec<f64>,
+    /// Whole-planet SL, K_gamma and helix split per seed (None where the seed failed).
+    #[serde(default)]
+    pub whole_per_seed: Vec<Option<WholePlanet>>,
+    /// Output samples with a pulling mesh per seed (None where the seed failed).
+    #[serde(default)]
+    pub tensile_output_samples: Vec<Option<usize>>,
     /// Mean and spread of each over the seeds that ran.
     pub spread: PerMeshSide<Spread>,
-    /// Design load-sharing factor compared with.
+    /// Design load-sharing factor compared with (IEC 61400-4: 1.10 for three planets).
     pub k_gamma: f64,
-    /// Seeds whose worst SL exceeds K_gamma.
+    /// Seeds whose whole-planet K_gamma exceeds the design value (the design check).
     pub seeds_above_k_gamma: usize,
+    /// Seeds whose worst per-half SL (eqs. 39-40 per helix, the helix split) exceeds the design
+    /// value (not a planet-sharing check; shown beside it).
+    #[serde(default)]
+    pub seeds_half_sl_above_k_gamma: usize,
     /// Seeds whose case failed, with the reason.
     #[serde(default)]
     pub failed: Vec<String>,
@@ -748,17 +806,9 @@ pub fn seed_spread(
     let runs: Vec<GridCase> = run_sweep(&cases, None, false, progress, |case, _| {
         let sc = s.with_values(&case.values)?;
         match run_scenario(&sc, &Progress::new()) {
-            Ok(r) => Ok(GridCase {
-                sl: Some(r.load_sharing.map(|w| w.global_sl)),
-                k_gamma: Some(r.planet_sharing.k_gamma),
-                error: None,
-            }),
+            Ok(r) => Ok(GridCase::of(&r.gear, sc.simulation.transient_s)),
             Err(e) if is_fatal(&e) => Err(e),
-            Err(e) => Ok(GridCase {
-                sl: None,
-                k_gamma: None,
-                error: Some(e.to_string()),
-            }),
+            Err(e) => Ok(GridCase::failed(&e)),
         }
     })?;
     let nan = PerMeshSide {
@@ -773,10 +823,16 @@ pub fn seed_spread(
     let k_gamma = base.study.paper.k_gamma;
     Ok(SeedSpread {
         spread: PerMeshSide::from_fn(|m, sd| spread(&ran(col_of(&sl, m, sd)))),
-        seeds_above_k_gamma: sl
+        seeds_above_k_gamma: runs
+            .iter()
+            .filter(|r| r.k_gamma.is_some_and(|k| k > k_gamma))
+            .count(),
+        seeds_half_sl_above_k_gamma: sl
             .iter()
             .filter(|v| v.iter().any(|(_, _, x)| *x > k_gamma))
             .count(),
+        whole_per_seed: runs.iter().map(|r| r.whole).collect(),
+        tensile_output_samples: runs.iter().map(|r| r.tensile_output_samples).collect(),
         sl_rp_left: col(|v| v.rp_left),
         sl_rp_right: col(|v| v.rp_right),
         sl_sp_left: col(|v| v.sp_left),
@@ -809,17 +865,35 @@ pub struct WindBinRow {
     /// K_gamma (whole planet).
     #[serde(default)]
     pub k_gamma: Option<f64>,
-    /// Whether the worst SL exceeds K_gamma.
+    /// Whole-planet SL, K_gamma and helix split.
+    #[serde(default)]
+    pub whole: Option<WholePlanet>,
+    /// Whether the whole-planet K_gamma exceeds the design value.
     pub above_k_gamma: Option<bool>,
+    /// Whether the worst per-half SL (the helix split) exceeds the design value.
+    #[serde(default)]
+    pub half_sl_above_k_gamma: Option<bool>,
+    /// Mean collective pitch over the window, deg.
+    #[serde(default)]
+    pub mean_pitch_deg: Option<f64>,
+    /// Largest collective pitch over the window, deg.
+    #[serde(default)]
+    pub max_pitch_deg: Option<f64>,
+    /// Output samples of the window with a pulling mesh.
+    #[serde(default)]
+    pub tensile_output_samples: Option<usize>,
     /// The failure, if any.
     pub error: Option<String>,
 }
 
-/// SL from cut-in to cut-out (all effects, fixed rotor speed and pitch as in the paper).
+/// SL from cut-in to cut-out (all effects, the rotor under the turbine's controller).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WindBins {
     /// Design load-sharing factor compared with.
     pub k_gamma: f64,
+    /// The control mode the bins ran with (`aero.control.mode`, e.g. `fixed-speed-pitch`).
+    #[serde(default)]
+    pub control_mode: String,
     /// One row per bin.
     pub rows: Vec<WindBinRow>,
     /// Bins whose case failed.
@@ -827,13 +901,127 @@ pub struct WindBins {
     pub failed_count: usize,
 }
 
-/// One turbulent run per wind speed of `speeds_m_s` at the case length.
+/// `base` with the rotor under its turbine's controller: the fixed-speed pitch controller for
+/// the paper's stall-free fixed-speed turbine (and any other deck), the `DISCON.IN` variable-speed
+/// controller for the NREL 5 MW; a scenario that already names a controller keeps it. Without one
+/// the rotor would keep the paper's fixed pitch far above rated (3.7 MN m at 25 m/s, 3.6 times
+/// the rated torque).
+pub fn with_turbine_controller(base: &Scenario) -> Scenario {
+    let mut s = base.clone();
+    if s.aero.control.mode == ControlMode::Prescribed {
+        s.aero.control.mode = if s.turbine.kind == "nrel5mw" {
+            ControlMode::VariableSpeed
+        } else {
+            ControlMode::FixedSpeedPitch
+        };
+    }
+    s
+}
+
+/// The collective pitch at which the steady rotor at hub wind `speed_m_s` gives the power the
+/// fixed-speed pitch controller holds, deg (its minimum pitch below rated; None for a turbine
+/// without drivetrain data). Bisection on the feathering branch, to 1e-6 deg of the bracket.
+/// A bin starts there: started at fine pitch far above rated, the loop needs several seconds to
+/// feather and overshoots into negative torque (-1.8 MN m at 20 m/s), spoiling a 4 s case.
+pub fn steady_pitch_deg(s: &Scenario, speed_m_s: f64) -> Result<Option<f64>, StudyError> {
+    let cfg = s.stage_configs()?;
+    let t = &cfg.turbine;
+    let Some(d) = &t.drivetrain else {
+        return Ok(None);
+    };
+    let fc = &s.aero.control.fixed_speed;
+    let held = if fc.rated_power_w > 0.0 {
+        fc.rated_power_w
+    } else {
+        d.rated_power_w
+    };
+    let eta = d.gearbox_efficiency * d.generator_efficiency;
+    let rpm = s
+        .aero
+        .control
+        .initial_rotor_speed_rpm
+        .unwrap_or(t.rotor_speed_rpm);
+    let excess = |deg: f64| -> Result<f64, StudyError> {
+        let op = OperatingPoint {
+            wind_speed_m_s: speed_m_s,
+            rotor_speed_rpm: rpm,
+            pitch_rad: deg.to_radians(),
+        };
+        Ok(steady_point(t, &op)?.power_w * eta - held)
+    };
+    let (mut lo, mut hi) = (fc.min_pitch_deg, fc.max_pitch_deg);
+    if excess(lo)? <= 0.0 {
+        return Ok(Some(lo));
+    }
+    if excess(hi)? > 0.0 {
+        return Ok(Some(hi));
+    }
+    while hi - lo > 1e-6 {
+        let mid = 0.5 * (lo + hi);
+        if excess(mid)? > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(Some(0.5 * (lo + hi)))
+}
+
+/// The name of a control mode as the scenario file spells it.
+fn control_mode_name(m: ControlMode) -> String {
+    serde_json::to_value(m)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+/// One bin's run: the rotor (its pitch kept; started at the steady pitch of the bin's speed under
+/// the fixed-speed pitch controller) and the gear stage.
+fn wind_bin_row(sc: &Scenario, speed: f64, k_gamma: f64) -> Result<WindBinRow, StudyError> {
+    let mut sc = sc.clone();
+    let c = &sc.aero.control;
+    if c.mode == ControlMode::FixedSpeedPitch && c.initial_pitch_deg.is_none() {
+        sc.aero.control.initial_pitch_deg = steady_pitch_deg(&sc, speed)?;
+    }
+    let sc = &sc;
+    let run = rotor_run(sc, InflowSource::Generated, &Progress::new())?;
+    let t0 = sc.simulation.transient_s;
+    let t_start = run.series.time_s.first().copied().unwrap_or(0.0);
+    let pitch: Vec<f64> = run
+        .series
+        .time_s
+        .iter()
+        .zip(&run.series.pitch_rad)
+        .filter(|(t, _)| **t - t_start >= t0)
+        .map(|(_, p)| p.to_degrees())
+        .collect();
+    let aero = AeroSeries::from_rotor_run(run);
+    let g = gear_stage(sc, &aero, &Progress::new())?;
+    let sl = g.load_sharing.map(|w| w.global_sl);
+    let whole = WholePlanet::of(&g.planet_sharing);
+    Ok(WindBinRow {
+        speed_m_s: speed,
+        mean_hub_torque_n_m: Some(window_mean(&aero.time_s, &aero.hub_torque_n_m, t0)),
+        above_k_gamma: Some(whole.k_gamma > k_gamma),
+        half_sl_above_k_gamma: Some(sl.iter().any(|(_, _, v)| *v > k_gamma)),
+        sl: Some(sl),
+        k_gamma: Some(whole.k_gamma),
+        whole: Some(whole),
+        mean_pitch_deg: (!pitch.is_empty()).then(|| pitch.iter().sum::<f64>() / pitch.len() as f64),
+        max_pitch_deg: pitch.iter().copied().reduce(f64::max),
+        tensile_output_samples: Some(tensile_output_samples(&g, t0)),
+        error: None,
+    })
+}
+
+/// One turbulent run per wind speed of `speeds_m_s` at the case length, the rotor under the
+/// turbine's controller ([`with_turbine_controller`]).
 pub fn wind_speed_bins(
     base: &Scenario,
     speeds_m_s: &[f64],
     progress: &Progress,
 ) -> Result<WindBins, StudyError> {
-    let s = case_length(&with_effects(base, Effects::ALL));
+    let s = with_turbine_controller(&case_length(&with_effects(base, Effects::ALL)));
     let k_gamma = base.study.paper.k_gamma;
     let cases: Vec<SweepCase> = speeds_m_s
         .iter()
@@ -847,35 +1035,27 @@ pub fn wind_speed_bins(
     let rows = run_sweep(&cases, None, false, progress, |case, _| {
         let sc = s.with_values(&case.values)?;
         let speed = case.values[0].1;
-        match run_scenario(&sc, &Progress::new()) {
-            Ok(r) => {
-                let sl = r.load_sharing.map(|w| w.global_sl);
-                Ok(WindBinRow {
-                    speed_m_s: speed,
-                    mean_hub_torque_n_m: Some(window_mean(
-                        &r.aero.time_s,
-                        &r.aero.hub_torque_n_m,
-                        sc.simulation.transient_s,
-                    )),
-                    above_k_gamma: Some(sl.iter().any(|(_, _, v)| *v > k_gamma)),
-                    sl: Some(sl),
-                    k_gamma: Some(r.planet_sharing.k_gamma),
-                    error: None,
-                })
-            }
+        match wind_bin_row(&sc, speed, k_gamma) {
+            Ok(row) => Ok(row),
             Err(e) if is_fatal(&e) => Err(e),
             Err(e) => Ok(WindBinRow {
                 speed_m_s: speed,
                 mean_hub_torque_n_m: None,
                 sl: None,
                 k_gamma: None,
+                whole: None,
                 above_k_gamma: None,
+                half_sl_above_k_gamma: None,
+                mean_pitch_deg: None,
+                max_pitch_deg: None,
+                tensile_output_samples: None,
                 error: Some(e.to_string()),
             }),
         }
     })?;
     Ok(WindBins {
         k_gamma,
+        control_mode: control_mode_name(s.aero.control.mode),
         failed_count: rows.iter().filter(|r| r.error.is_some()).count(),
         rows,
     })

@@ -11,7 +11,9 @@ pub mod analyses;
 mod calibrated;
 pub mod contribution;
 mod sections;
+pub mod sharing;
 mod summary;
+pub mod tie;
 mod verdict;
 
 use std::path::Path;
@@ -32,9 +34,10 @@ pub use calibrated::{
 };
 use sections::{
     Support, beyond_section, contribution_section, dynamics_section, grid_section,
-    one_factor_section, revolution_section, section_311_verdict,
+    one_factor_section, revolution_section, section_311_verdict, tie_section,
 };
 pub use summary::paper_summary;
+use tie::{HerringboneTie, TIE_STIFFNESSES_N_PER_M, herringbone_tie};
 use windtrain_report::{Agreement, Section, Verdict, write_report};
 use windtrain_study::error::StudyError;
 pub use windtrain_study::paper_tables::{Effects, PaperTable, TABLE3, TABLE4};
@@ -56,6 +59,9 @@ pub struct PaperTiming {
     pub seeds: f64,
     /// Wind-speed bins, s.
     pub wind_bins: f64,
+    /// The herringbone-tie table (Table 3's first row at four tie stiffnesses), s.
+    #[serde(default)]
+    pub herringbone_tie: f64,
     /// Everything, s.
     pub total: f64,
     /// Worker threads of the pool the analyses ran on.
@@ -72,7 +78,7 @@ pub enum Analysis {
     Grids,
     /// Figs 16-23 and eq. 41: the five effect runs, contribution rates, mesh forces.
     Effects,
-    /// Tables 3 and 4.
+    /// Tables 3 and 4, and the herringbone-tie table.
     Tables,
     /// Seed spread, K_gamma and wind-speed bins.
     Beyond,
@@ -107,7 +113,9 @@ impl Analysis {
             Analysis::Effects => {
                 "Figs 16-23 and eq. 41: contribution rates, mesh forces, displacements"
             }
-            Analysis::Tables => "Tables 3-4: shear exponent and tower top radius",
+            Analysis::Tables => {
+                "Tables 3-4: shear exponent and tower top radius; the herringbone tie"
+            }
             Analysis::Beyond => "Seed spread, K_gamma, wind-speed bins",
         }
     }
@@ -159,6 +167,9 @@ pub struct PaperResults {
     pub seeds: Option<SeedSpread>,
     /// Cut-in to cut-out.
     pub wind_bins: Option<WindBins>,
+    /// Table 3's first row with the helical halves tied in-plane.
+    #[serde(default)]
+    pub herringbone_tie: Option<HerringboneTie>,
     /// Wall time per analysis, s.
     pub timing_s: PaperTiming,
 }
@@ -190,6 +201,7 @@ pub fn run_paper(
         table4: None,
         seeds: None,
         wind_bins: None,
+        herringbone_tie: None,
         timing_s: timing,
     };
 
@@ -249,6 +261,9 @@ pub fn run_paper(
         r.table3 = Some(table(&TABLE3)?);
         r.table4 = Some(table(&TABLE4)?);
         timing.tables = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        r.herringbone_tie = Some(herringbone_tie(base, &TIE_STIFFNESSES_N_PER_M, progress)?);
+        timing.herringbone_tie = t.elapsed().as_secs_f64();
     }
     if want(Analysis::Beyond) {
         let t = Instant::now();
@@ -287,10 +302,21 @@ pub fn paper_sections(r: &PaperResults) -> Vec<Section> {
         out.push(dynamics_section(d, &r.scenario));
     }
     if let Some(t) = &r.table3 {
-        out.push(one_factor_section(t, &TABLE3));
+        out.push(one_factor_section(
+            t,
+            &TABLE3,
+            r.scenario.gearbox.planet_count,
+        ));
     }
     if let Some(t) = &r.table4 {
-        out.push(one_factor_section(t, &TABLE4));
+        out.push(one_factor_section(
+            t,
+            &TABLE4,
+            r.scenario.gearbox.planet_count,
+        ));
+    }
+    if let Some(t) = &r.herringbone_tie {
+        out.push(tie_section(t));
     }
     if let (Some(s), Some(w)) = (&r.seeds, &r.wind_bins) {
         out.push(beyond_section(s, w, &r.scenario));

@@ -197,20 +197,27 @@ fn aero_stage_warned(
     scenario: &Scenario,
     progress: &Progress,
 ) -> Result<(AeroSeries, StageTiming, Vec<Warning>), StudyError> {
-    let run = rotor_run(scenario, InflowSource::Generated, progress)?;
-    let ts = run.series;
-    // The gearbox run starts at t = 0: shift the rotor's inflow time by its start time.
-    let t_start = ts.time_s.first().copied().unwrap_or(0.0);
-    let series = AeroSeries {
-        time_s: ts.time_s.iter().map(|t| t - t_start).collect(),
-        azimuth_rad: ts.azimuth_rad,
-        hub_torque_n_m: ts.hub_torque_n_m,
-        blade_torque_n_m: ts.blade_torque_n_m,
-        thrust_n: ts.rotor_thrust_n,
-        power_w: ts.power_w,
-        hub_mean_speed_m_s: run.hub_mean_speed_m_s,
-    };
-    Ok((series, run.timing_s, run.warnings))
+    let mut run = rotor_run(scenario, InflowSource::Generated, progress)?;
+    let (timing, warnings) = (run.timing_s, std::mem::take(&mut run.warnings));
+    Ok((AeroSeries::from_rotor_run(run), timing, warnings))
+}
+
+impl AeroSeries {
+    /// The gear stage's input from a rotor run: its series with the time shifted to start at
+    /// 0 s (the gearbox run starts at t = 0, the rotor's clock at `aero.start_time_s`).
+    pub fn from_rotor_run(run: RotorRun) -> AeroSeries {
+        let ts = run.series;
+        let t_start = ts.time_s.first().copied().unwrap_or(0.0);
+        AeroSeries {
+            time_s: ts.time_s.iter().map(|t| t - t_start).collect(),
+            azimuth_rad: ts.azimuth_rad,
+            hub_torque_n_m: ts.hub_torque_n_m,
+            blade_torque_n_m: ts.blade_torque_n_m,
+            thrust_n: ts.rotor_thrust_n,
+            power_w: ts.power_w,
+            hub_mean_speed_m_s: run.hub_mean_speed_m_s,
+        }
+    }
 }
 
 /// Run the gear stage of `scenario` driven by the hub torque of `aero`. Load sharing comes from

@@ -230,4 +230,48 @@ fn paper_writes_the_report_and_every_stable_key() {
     assert!(html.contains("(N/m)") && html.contains("(kN m)") && html.contains("time (s)"));
     assert!(html.contains("The paper reports:") && html.contains("This model:"));
     assert!(!html.contains("NaN"));
+    // Issue 20: planet sharing beside the helix split, and the tie section, in the page.
+    assert!(html.contains("whole-planet SL rp") && html.contains("helix split"));
+    assert!(html.contains("The herringbone tie"));
+    assert!(
+        s["calibrated"]["herringbone_tie"]["rows"]
+            .as_array()
+            .unwrap()
+            .len()
+            == 4
+    );
+}
+
+#[test]
+fn run_prints_k_gamma_and_the_helix_split_beside_the_per_half_sl() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = windtrain()
+        .args(["run", "--seed", "2"])
+        .args([
+            "--set",
+            "simulation.duration_s=1.2",
+            "--set",
+            "simulation.transient_s=0.4",
+        ])
+        .arg("--out")
+        .arg(dir.path().join("run"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("K_gamma "))
+        .unwrap_or_else(|| panic!("no K_gamma line in {text}"));
+    assert!(
+        line.contains("whole planet") && line.contains("helix split rp"),
+        "{line}"
+    );
+    // K_gamma is a sharing factor of three planets: between 1 and N.
+    let k: f64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+    assert!((1.0..=3.0).contains(&k), "{line}");
 }

@@ -12,6 +12,14 @@ const FIG16_17_SHARES: &str = "Figs. 16-17: turbulence contributes most (about 8
     shadow about 10 %, wind shear about 9 %.";
 const FIG17_RATE: &str = "Fig. 17: the real-time rate of change of sl_sp1 is smaller than that \
     of sl_rp1 (the ring-planet mesh is more sensitive to turbulence).";
+/// Why the rates cannot tell two gearboxes apart in this model.
+pub(crate) const TORQUE_ONLY: &str = "In this linear gear model sl_i(t) - 1 = g_i(t) / T(t): \
+    the gearbox's errors give a torque-independent force pattern g_i(t) and the torque T(t) \
+    divides it, so in the ratios of eq. 41 g_i cancels and the rates depend only on the torque \
+    histories of the five runs. The default and calibrated scenarios share those histories, so \
+    identical rates for both are expected: agreement here tests the wind and rotor model, not \
+    the gear model.";
+
 const PAPER: &str = "mean r_turbulent 80.37 %, r_tower 10.31 %, r_shear 9.32 % (figs 16a,b, \
     17a,b); in fig. 16a the ranges are [0.91, 23.61] % (shear), [1.31, 28.44] % (shadow), [47.94, \
     93.88] % (turbulence); shadow and shear rates surge when a blade passes the tower.";
@@ -151,7 +159,8 @@ pub(crate) fn contribution_section(c: &ContributionAnalysis, scenario: &Scenario
             evidence: format!(
                 "for {} the integrated shares are turbulence {:.1} %, tower shadow {:.1} %, wind \
                  shear {:.1} %; the robust means {:.1} / {:.1} / {:.1} %; the paper-definition \
-                 means {:.1} / {:.1} / {:.1} % ({} samples undefined).",
+                 means {:.1} / {:.1} / {:.1} % ({} samples undefined). The rates depend on the \
+                 torque histories only (see the setup), so this tests the rotor, not the gears.",
                 s.signal,
                 i.turbulence,
                 i.tower_shadow,
@@ -188,7 +197,7 @@ pub(crate) fn contribution_section(c: &ContributionAnalysis, scenario: &Scenario
             "five runs of {} s on seed {} (all effects; without turbulence; without tower shadow; \
              without wind shear; steady uniform {} m/s), window from {} s; planet 1's sl_rp and \
              sl_sp, left and right. The figures use the robust definition; the table gives all \
-             three.",
+             three. {TORQUE_ONLY}",
             scenario.simulation.duration_s,
             scenario.simulation.seed,
             scenario.study.paper.steady_speed_m_s,

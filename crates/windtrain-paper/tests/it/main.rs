@@ -6,3 +6,4 @@ mod aero_chain;
 mod analyses;
 mod calibrated;
 mod paper_summary;
+mod sharing;

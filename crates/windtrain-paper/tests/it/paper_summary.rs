@@ -73,6 +73,60 @@ const KEYS: &[&str] = &[
     "windtrain_version",
 ];
 
+/// Keys added for issue 20 (whole-planet SL, K_gamma, helix split, the tie table, the
+/// controller, the SL > N flag); the keys above stay.
+const KEYS_ISSUE20: &[&str] = &[
+    "planet_count",
+    "herringbone_tie.conditions",
+    "herringbone_tie.integrator",
+    "herringbone_tie.statement",
+    "herringbone_tie.reading",
+    "herringbone_tie.rows[].tie_n_per_m",
+    "herringbone_tie.rows[].sl_rp_left",
+    "herringbone_tie.rows[].sl_rp_right",
+    "herringbone_tie.rows[].sl_sp_left",
+    "herringbone_tie.rows[].sl_sp_right",
+    "herringbone_tie.rows[].tensile_output_samples",
+    "herringbone_tie.rows[].sl_above_planet_count",
+    "herringbone_tie.rows[].error",
+    "herringbone_tie.units.tie_n_per_m",
+    "herringbone_tie.units.sl",
+    "seeds.k_gamma_per_seed",
+    "seeds.whole_planet_sl_rp",
+    "seeds.whole_planet_sl_sp",
+    "seeds.helix_left_share_rp[]",
+    "seeds.helix_left_share_sp[]",
+    "seeds.seeds_half_sl_above_k_gamma",
+    "seeds.tensile_output_samples",
+    "seeds.sl_above_planet_count",
+    "seeds.design_check",
+    "timing_s.herringbone_tie",
+    "wind_bins.control_mode",
+    "wind_bins.rows[].half_sl_above_k_gamma",
+    "wind_bins.rows[].mean_pitch_deg",
+    "wind_bins.rows[].max_pitch_deg",
+    "wind_bins.rows[].tensile_output_samples",
+    "wind_bins.rows[].sl_above_planet_count",
+];
+
+/// The whole-planet keys of one case (a table row, a bin, a tie row).
+const WHOLE_KEYS: &[&str] = &[
+    "whole_planet_sl_rp",
+    "whole_planet_sl_sp",
+    "k_gamma_whole_planet",
+    "helix_left_share_rp",
+    "helix_left_share_sp",
+];
+
+/// The keys of `whole_units()` under a prefix.
+const WHOLE_UNIT_KEYS: &[&str] = &[
+    "whole_planet_sl",
+    "k_gamma_whole_planet",
+    "helix_left_share",
+    "tensile_output_samples",
+    "sl_above_planet_count",
+];
+
 const GRID_KEYS: &[&str] = &[
     "case_duration_s",
     "case_transient_s",
@@ -84,6 +138,9 @@ const GRID_KEYS: &[&str] = &[
     "sl_sp_right[]",
     "units.sl",
     "units.stiffness",
+    "k_gamma_whole_planet[]",
+    "whole_planet_sl_rp[]",
+    "whole_planet_sl_sp[]",
     "x_n_per_m",
     "x_parameter",
     "y_n_per_m",
@@ -108,12 +165,31 @@ const TABLE_KEYS: &[&str] = &[
     "units.mean_hub_torque_n_m",
     "units.sl",
     "units.value",
+    "rows[].tensile_output_samples",
+    "rows[].sl_above_planet_count",
+    "rows[].paper_sl_rp_left",
+    "rows[].paper_sl_sp_left",
+    "rows[].vs_paper_rp_left_pct",
+    "rows[].vs_paper_rp_left_amplitude_pct",
 ];
 
 const SIGNALS: [&str; 4] = ["sl_rp1_L", "sl_rp1_R", "sl_sp1_L", "sl_sp1_R"];
 
 fn golden_keys() -> BTreeSet<String> {
     let mut k: BTreeSet<String> = KEYS.iter().map(|s| s.to_string()).collect();
+    k.extend(KEYS_ISSUE20.iter().map(|s| s.to_string()));
+    for w in WHOLE_KEYS {
+        k.insert(format!("wind_bins.rows[].{w}"));
+        k.insert(format!("herringbone_tie.rows[].{w}"));
+        k.insert(format!("table3.rows[].{w}"));
+        k.insert(format!("table4.rows[].{w}"));
+    }
+    for u in WHOLE_UNIT_KEYS {
+        k.insert(format!("seeds.whole_planet_units.{u}"));
+        k.insert(format!("herringbone_tie.units.whole_planet.{u}"));
+        k.insert(format!("table3.whole_planet_units.{u}"));
+        k.insert(format!("table4.whole_planet_units.{u}"));
+    }
     for grid in ["ks_kp", "kr_kp"] {
         k.extend(
             GRID_KEYS
@@ -299,4 +375,126 @@ fn failed_cases_are_null_in_the_summary_and_skipped_by_the_verdicts() {
     let check = &beyond.verdicts[0];
     assert_eq!(check.agreement, Agreement::Undecided, "{check:?}");
     assert!(check.evidence.contains("of 0 seeds") && check.evidence.contains("1 failed case(s)"));
+}
+
+#[test]
+fn every_seed_bin_and_row_has_whole_planet_sl_and_k_gamma() {
+    let r = results();
+    let s = paper_summary(r);
+    let check = |o: &Value, what: &str, per_half_max: f64| {
+        let rp = o["whole_planet_sl_rp"].as_f64();
+        let sp = o["whole_planet_sl_sp"].as_f64();
+        let k = o["k_gamma_whole_planet"].as_f64();
+        let (Some(rp), Some(sp), Some(k)) = (rp, sp, k) else {
+            panic!("{what}: no whole-planet SL or K_gamma in {o}");
+        };
+        // K_gamma is the larger whole-planet SL; a maximum over planets of a ratio whose mean is 1
+        // is at least 1; and the whole-planet sl_i = N (F^L + F^R) / sum (F^L + F^R) is a
+        // weighted mean of the two per-half sl_i, so it never exceeds the larger per-half SL.
+        assert_eq!(k, rp.max(sp), "{what}");
+        assert!(k >= 1.0 - 1e-12, "{what}: {k}");
+        assert!(k <= per_half_max + 1e-12, "{what}: {k} > {per_half_max}");
+    };
+    let max4 = |v: &[Value]| v.iter().filter_map(Value::as_f64).fold(f64::MIN, f64::max);
+    for b in s["wind_bins"]["rows"].as_array().unwrap() {
+        check(b, "bin", max4(b["sl"].as_array().unwrap()));
+        assert_eq!(b["sl_above_planet_count"], false, "{b}");
+    }
+    for t in ["table3", "table4"] {
+        for row in s[t]["rows"].as_array().unwrap() {
+            let m = ["sl_rp_left", "sl_rp_right", "sl_sp_left", "sl_sp_right"]
+                .iter()
+                .filter_map(|k| row[*k].as_f64())
+                .fold(f64::MIN, f64::max);
+            check(row, t, m);
+        }
+    }
+    let seeds = &s["seeds"];
+    let n = seeds["seeds"].as_array().unwrap().len();
+    for i in 0..n {
+        let o = serde_json::json!({
+            "whole_planet_sl_rp": seeds["whole_planet_sl_rp"][i],
+            "whole_planet_sl_sp": seeds["whole_planet_sl_sp"][i],
+            "k_gamma_whole_planet": seeds["k_gamma_per_seed"][i],
+        });
+        let m = ["sl_rp_left", "sl_rp_right", "sl_sp_left", "sl_sp_right"]
+            .iter()
+            .filter_map(|k| seeds[*k][i].as_f64())
+            .fold(f64::MIN, f64::max);
+        check(&o, "seed", m);
+    }
+    // The report shows them: every table of these analyses has a K_gamma column.
+    for id in ["table3", "table4", "beyond", "herringbone-tie"] {
+        let sec = paper_sections(r).into_iter().find(|x| x.id == id).unwrap();
+        assert!(
+            sec.tables
+                .iter()
+                .any(|t| t.header.iter().any(|h| h == "K_gamma")),
+            "{id}"
+        );
+    }
+}
+
+#[test]
+fn the_design_check_compares_k_gamma_not_the_per_half_sl() {
+    // A gearbox whose planets share evenly (K_gamma 1.002) but whose helices split 61/39 (per-half
+    // SL 1.25): it passes the IEC check, and the per-half SL gets its own line.
+    let mut r = results().clone();
+    let sd = r.seeds.as_mut().unwrap();
+    sd.sl_rp_left[0] = 1.25;
+    sd.k_gamma_per_seed[0] = 1.002;
+    sd.seeds_half_sl_above_k_gamma = 1;
+    sd.seeds_above_k_gamma = 0;
+    let sections = paper_sections(&r);
+    let beyond = sections.iter().find(|x| x.id == "beyond").unwrap();
+    let check = &beyond.verdicts[0];
+    assert_eq!(check.agreement, Agreement::Reproduced, "{check:?}");
+    assert!(check.claim.contains("K_gamma"), "{check:?}");
+    assert!(check.evidence.contains("0 of 1 seeds"), "{check:?}");
+    assert!(
+        beyond
+            .setup
+            .contains("1 of 1 seeds have a per-half SL above"),
+        "{}",
+        beyond.setup
+    );
+    // And the other way: K_gamma above the design value fails it whatever the per-half SL.
+    let sd = r.seeds.as_mut().unwrap();
+    sd.sl_rp_left[0] = 1.05;
+    sd.k_gamma_per_seed[0] = 1.15;
+    let sections = paper_sections(&r);
+    let beyond = sections.iter().find(|x| x.id == "beyond").unwrap();
+    assert_eq!(beyond.verdicts[0].agreement, Agreement::NotReproduced);
+}
+
+#[test]
+fn an_sl_above_the_planet_count_is_never_printed_as_a_result() {
+    // The calibrated 4.5 m/s bin printed SL_rp^L 18.52 for three planets: impossible for pushing
+    // meshes (sl_i <= N), so the table flags it and the summary marks it.
+    let mut r = results().clone();
+    let b = &mut r.wind_bins.as_mut().unwrap().rows[0];
+    b.sl.as_mut().unwrap().rp_left = 18.52;
+    let s = paper_summary(&r);
+    assert_eq!(s["wind_bins"]["rows"][0]["sl_above_planet_count"], true);
+    let sections = paper_sections(&r);
+    let beyond = sections.iter().find(|x| x.id == "beyond").unwrap();
+    let bins = beyond.tables.last().unwrap();
+    assert!(
+        bins.rows[0]
+            .iter()
+            .any(|c| c == "18.5200 impossible (> N = 3)"),
+        "{:?}",
+        bins.rows[0]
+    );
+    // A run with pulling contacts is invalid whatever its SL.
+    let b = &mut r.wind_bins.as_mut().unwrap().rows[1];
+    b.tensile_output_samples = Some(7);
+    let sections = paper_sections(&r);
+    let beyond = sections.iter().find(|x| x.id == "beyond").unwrap();
+    let bins = beyond.tables.last().unwrap();
+    assert!(
+        bins.rows[1]
+            .iter()
+            .any(|c| c == "invalid (7 tensile samples)")
+    );
 }
