@@ -66,6 +66,10 @@ pub fn split_text(r: &ShareRange) -> String {
     if !(r.min.is_finite() && r.max.is_finite()) {
         return "-".into();
     }
+    if r.min < 0.0 || r.max > 1.0 {
+        // One helix pulls: a share outside [0, 1] is no split.
+        return "n/a (a helix pulls)".into();
+    }
     // The larger excursion from an even split, whichever helix carries it.
     let big = r.max.max(1.0 - r.min);
     format!("{:.0}/{:.0}", big * 100.0, (1.0 - big) * 100.0)
@@ -149,5 +153,11 @@ mod tests {
         };
         assert_eq!(split_text(&r), "70/30");
         assert_eq!(split_text(&ShareRange { min: 0.5, max: 0.5 }), "50/50");
+        // The calibrated scenario with a 1e11 N/m tie: shares -0.52..1.52, pulling contacts.
+        let r = ShareRange {
+            min: -0.52,
+            max: 1.52,
+        };
+        assert_eq!(split_text(&r), "n/a (a helix pulls)");
     }
 }

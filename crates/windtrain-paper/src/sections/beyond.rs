@@ -209,11 +209,16 @@ fn bin_figure(w: &WindBins) -> String {
 
 pub(crate) fn beyond_section(s: &SeedSpread, w: &WindBins, scenario: &Scenario) -> Section {
     let n = scenario.gearbox.planet_count;
+    let how = if w.control_mode == "fixed-speed-pitch" {
+        ": speed prescribed, pitch from the PI power loop towards feather above rated, each bin \
+         started at the steady pitch of its speed"
+    } else {
+        ""
+    };
     let controller = format!(
         " The wind-speed bins run the rotor under the turbine's controller (aero.control.mode = \
-         {}: speed prescribed, pitch from the PI power loop towards feather above rated), not at \
-         the paper's fixed speed and pitch, which would load the gearbox far above rated at high \
-         wind (3.7 MN m at 25 m/s, 3.6 times rated).",
+         {}{how}), not at the paper's fixed speed and pitch, which loaded the gearbox far above \
+         rated at high wind (3.7 MN m at 25 m/s, 3.6 times rated).",
         w.control_mode
     );
     Section {
