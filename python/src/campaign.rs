@@ -51,14 +51,13 @@ pub fn run_campaign<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let c = resolve(config)?;
     let threads = runner::threads_arg(n_threads)?;
-    let record = open_record(&c, &out, overwrite)?;
+    // (the folder lock is taken by the campaign itself, as for the command line)
     let status = CampaignStatus::new();
     let counts = || (status.done() as u64, status.total() as u64, status.detail());
     let r = runner::run_counted(py, "cases", threads, progress, Some(&counts), |p| {
         study_campaign::run_campaign(&c, &out, overwrite, allow_incomplete, p, &status)
     })?
     .py_err()?;
-    crate::outdir::finish_written(record)?;
     pythonize::pythonize(py, &r).py_err()
 }
 
@@ -72,27 +71,14 @@ pub fn campaign_plan(
     overwrite: bool,
 ) -> PyResult<Vec<String>> {
     let c = resolve(config)?;
-    let record = open_record(&c, &out, overwrite)?;
     let files = study_campaign::plan(&c, &out, overwrite).py_err()?;
-    crate::outdir::finish_written(record)?;
     Ok(files.iter().map(|p| p.display().to_string()).collect())
 }
 
-/// The output-folder record of a campaign (kind `campaign`, the campaign's own hash), taken
-/// before any work: another kind of result in `out` is refused unless `overwrite`, and a second
-/// campaign run into the folder is kept out by the lock. (`run_case` takes no lock: its workers
-/// share the planned folder.)
-fn open_record(
-    c: &ResolvedCampaign,
-    out: &std::path::Path,
-    overwrite: bool,
-) -> PyResult<windtrain::core::OutDir> {
-    windtrain::core::OutDir::open(out, "campaign", &c.hash, overwrite)
-        .map_err(crate::outdir::outdir_err)
-}
-
 /// Run one case file into `out/cases/<id>.json` (a finished result of the same case is kept
-/// unless `force`). Returns `{"id", "ran", "result"}` (the result file's path).
+/// unless `force`), under a claim on the case; a case file whose id is not a case id, whose
+/// content was edited or that is not the folder's campaign's is refused. Returns `{"id",
+/// "ran", "result"}` (the result file's path).
 #[pyfunction]
 #[pyo3(signature = (case_file, *, out, force = false, n_threads = None, progress = false))]
 pub fn run_case<'py>(
@@ -115,6 +101,7 @@ pub fn run_case<'py>(
     d.set_item(
         "result",
         study_campaign::run::result_path(&out, &r.case.id)
+            .py_err()?
             .display()
             .to_string(),
     )?;

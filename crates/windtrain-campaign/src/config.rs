@@ -288,7 +288,8 @@ fn gives(tree: &Value, path: &str) -> bool {
 /// win), from the scenario the tree gives on its own (`plain`):
 /// - `aero.control.mode`: the turbine's default controller, never prescribed speed in silence:
 ///   `fixed-speed-pitch` for the paper turbine, `variable-speed` for a turbine with a drivetrain
-///   (a deck or `nrel5mw`, with its DISCON.IN); a turbine with neither is an error naming the field;
+///   (a deck or `nrel5mw`, with its DISCON.IN); a turbine with neither runs prescribed speed and
+///   pitch, with a warning in every case result (never in silence);
 /// - `wind.spectrum` and `wind.coherence` (when neither is given): `iec`, the IEC 61400-1 Kaimal
 ///   spectrum with its exponential coherence, as DLC 1.2 asks;
 /// - `wind.scale_iec`: `hub`, the realised hub sigma_u scaled to the NTM sigma_1 of the bin;
@@ -304,17 +305,14 @@ pub fn campaign_preset(tree: &Value, plain: &Scenario) -> Result<Value, ConfigEr
         let turbine = plain.turbine.to_turbine().map_err(|e| {
             ConfigError::inconsistent(&["turbine.kind"], format!("cannot build the turbine: {e}"))
         })?;
+        // A turbine with no drivetrain data cannot be controlled: prescribed speed and pitch,
+        // with a warning in every case result (`crate::run::gearbox_torque_warning`'s sibling).
         let mode = if kind == "paper" {
             "fixed-speed-pitch"
         } else if turbine.drivetrain.is_some() {
             "variable-speed"
         } else {
-            return Err(ConfigError::inconsistent(
-                &["aero.control.mode", "turbine.kind"],
-                format!(
-                    "the turbine `{kind}` has no drivetrain data for a controller: a DLC 1.2 campaign does not run prescribed speed unasked; set aero.control.mode (\"prescribed\" to run it anyway)"
-                ),
-            ));
+            "prescribed"
         };
         set("aero.control.mode", mode)?;
     }

@@ -329,6 +329,12 @@ pub fn run_case(
     progress.check()?;
     let mut warnings = scenario_warnings(s)?;
     windtrain_study::warnings::merge_warnings(&mut warnings, gearbox_torque_warning(s)?);
+    if s.aero.control.mode == windtrain_aero::ControlMode::Prescribed {
+        warnings.push(Warning {
+            section: "aero".into(),
+            message: "aero.control.mode = \"prescribed\": the rotor turns at the turbine's speed and pitch in every bin, with no controller, so above rated it delivers more than the rated power (set aero.control.mode for a DLC 1.2)".into(),
+        });
+    }
     windtrain_study::warnings::merge_warnings(&mut warnings, run.warnings.iter().cloned());
     let ts = &run.series;
     let t_start = ts.time_s.first().copied().unwrap_or(0.0);

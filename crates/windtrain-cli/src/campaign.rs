@@ -258,6 +258,7 @@ fn run_case(a: RunCaseArgs) -> CliResult {
             campaign::run_case_into(&file, &a.out, a.force, p)
         })?;
     a.common.warn(&r.warnings);
+    let path = campaign::run::result_path(&a.out, &r.case.id)?;
     let text = if ran {
         format!(
             "case {} ({} m/s, seed {}) in {:.1} s: {}",
@@ -265,18 +266,17 @@ fn run_case(a: RunCaseArgs) -> CliResult {
             r.case.wind_speed_m_s,
             r.case.seed,
             t0.elapsed().as_secs_f64(),
-            campaign::run::result_path(&a.out, &r.case.id).display()
+            path.display()
         )
     } else {
         format!(
             "case {} already done: {} (--force runs it again)",
             r.case.id,
-            campaign::run::result_path(&a.out, &r.case.id).display()
+            path.display()
         )
     };
     a.common.report(
-        &serde_json::json!({"case": r.case, "ran": ran,
-            "result": campaign::run::result_path(&a.out, &r.case.id)}),
+        &serde_json::json!({"case": r.case, "ran": ran, "result": path, "warnings": r.warnings}),
         &text,
     )
 }

@@ -4,6 +4,7 @@
 
 #![allow(clippy::unwrap_used)] // test helpers: a failed write or parse is a failed test
 
+use std::path::Path;
 use std::process::Command;
 
 fn windtrain() -> Command {
@@ -30,7 +31,7 @@ mode = "fixed-speed-pitch"
 "#;
 
 /// A fixed gear step far above the RK4 stability limit (about 1.3e-5 s): the case is refused.
-const BAD_STEP: &str = "\n[base.gear_solver]\nstep_s = 0.002\n";
+const BAD_STEP: &str = "\n[base.gear_solver]\nstep_s = 0.002\nintegrator = \"rk4\"\n";
 
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
@@ -73,21 +74,37 @@ fn failing_cases_are_listed_with_exit_1_and_collect_needs_allow_incomplete() {
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&broken).unwrap()).unwrap();
     v["scenario"]["gear_solver"]["step_s"] = serde_json::json!(0.002);
-    std::fs::write(&broken, v.to_string()).unwrap();
-    for id in ["b00-y00-s00", "b00-y00-s01", "b01-y00-s00", "b01-y00-s01"] {
-        let o = windtrain()
+    v["scenario"]["gear_solver"]["integrator"] = serde_json::json!("rk4");
+    let edited = dir.path().join("edited.json");
+    std::fs::write(&edited, v.to_string()).unwrap();
+    // An edited case file is refused (issue 21, exit 2) ...
+    let run_case = |file: &Path, into: &Path| {
+        windtrain()
             .args(["campaign", "run-case", "--quiet"])
-            .arg(out.join(format!("plan/{id}.json")))
+            .arg(file)
             .arg("--out")
-            .arg(&out)
+            .arg(into)
             .output()
-            .unwrap();
-        assert_eq!(
-            o.status.success(),
-            id != "b01-y00-s01",
-            "{id}: {}",
-            text(&o.stderr)
-        );
+            .unwrap()
+    };
+    assert_eq!(run_case(&edited, &out).status.code(), Some(2));
+    // ... so the broken case, its hash made to match, fails in a folder of its own (an invalid
+    // step: recorded, exit 2) and its record is moved into the campaign's.
+    let mut f: windtrain_campaign::CaseFile = serde_json::from_value(v).unwrap();
+    f.case_hash = windtrain_campaign::case_hash(&f).unwrap();
+    std::fs::write(&edited, serde_json::to_string(&f).unwrap()).unwrap();
+    let lone = dir.path().join("lone");
+    let o = run_case(&edited, &lone);
+    assert!(text(&o.stderr).contains("gear stage"), "{}", text(&o.stderr));
+    std::fs::create_dir_all(out.join("cases")).unwrap();
+    std::fs::rename(
+        lone.join("cases/b01-y00-s01.error.json"),
+        out.join("cases/b01-y00-s01.error.json"),
+    )
+    .unwrap();
+    for id in ["b00-y00-s00", "b00-y00-s01", "b01-y00-s00"] {
+        let o = run_case(&out.join(format!("plan/{id}.json")), &out);
+        assert!(o.status.success(), "{id}: {}", text(&o.stderr));
     }
     assert!(out.join("cases/b01-y00-s01.error.json").exists());
     let o = windtrain()
