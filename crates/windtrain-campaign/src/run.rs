@@ -295,20 +295,26 @@ impl windtrain_gear::Recorder for CampaignGear {
     }
 }
 
-/// The gear stage of a case, driven by the hub torque `hub_torque_n_m` at `time_s` (from 0):
-/// the scenario's gearbox and gear solver, keeping the mesh forces and the carrier torque (the
-/// campaign does not use the gear stage's load-sharing window, so it is not formed).
+/// The gear stage of a case, driven by `torque_n_m` at `time_s` (from 0) with the carrier at
+/// `carrier_speed_rpm` when the rotor speed is free: the scenario's gearbox and gear solver,
+/// keeping the mesh forces and the carrier torque (the campaign does not use the gear stage's
+/// load-sharing window, so it is not formed).
 fn campaign_gear(
     s: &windtrain_study::scenario::Scenario,
     time_s: &[f64],
-    hub_torque_n_m: &[f64],
+    torque_n_m: &[f64],
+    carrier_speed_rpm: Option<f64>,
     progress: &Progress,
 ) -> Result<CampaignGear, StudyError> {
-    let cfg = s.stage_configs()?;
+    let mut cfg = s.stage_configs()?;
+    if let Some(rpm) = carrier_speed_rpm {
+        cfg.gearbox.carrier_speed_rpm = rpm;
+        windtrain_core::Validate::validate(&cfg.gearbox)?;
+    }
     let model = windtrain_gear::GearModel::new(&cfg.gearbox)?;
     let torque = windtrain_gear::TorqueSeries {
         time_s: time_s.to_vec(),
-        torque_n_m: hub_torque_n_m.to_vec(),
+        torque_n_m: torque_n_m.to_vec(),
     };
     let mut rec = CampaignGear::default();
     windtrain_gear::integrate(&model, &torque, &cfg.gear_solver, progress, None, &mut rec)?;
@@ -340,7 +346,25 @@ pub fn run_case(
     let t_start = ts.time_s.first().copied().unwrap_or(0.0);
     let time: Vec<f64> = ts.time_s.iter().map(|t| t - t_start).collect();
     let t0 = Instant::now();
-    let gear = campaign_gear(s, &time, &ts.hub_torque_n_m, progress)?;
+    // The gearbox carries the low-speed-shaft torque at the rotor's speed when the rotor speed is
+    // free (a controlled case), as windtrain_study::gear_stage does.
+    let drive = windtrain_study::pipeline::AeroSeries {
+        shaft_torque_n_m: ts.shaft_torque_n_m.clone(),
+        rotor_speed_rad_s: if ts.shaft_torque_n_m.is_empty() {
+            Vec::new()
+        } else {
+            ts.rotor_speed_series_rad_s.clone()
+        },
+        hub_torque_n_m: ts.hub_torque_n_m.clone(),
+        ..Default::default()
+    };
+    let gear = campaign_gear(
+        s,
+        &time,
+        windtrain_study::pipeline::gear_input_torque(&drive),
+        windtrain_study::pipeline::carrier_speed_of(&drive)?,
+        progress,
+    )?;
     let mut timing = run.timing_s;
     timing.gear_s = t0.elapsed().as_secs_f64();
 

@@ -68,6 +68,7 @@ pub fn herringbone_tie(
     let integrator = match case.gear_solver.integrator {
         GearIntegrator::Exact => "exact",
         GearIntegrator::Rk4 => "rk4",
+        GearIntegrator::Auto => "auto",
     };
     progress.check()?;
     let (aero, _) = aero_stage(&case, &Progress::new())?;

@@ -95,7 +95,11 @@ fn failing_cases_are_listed_with_exit_1_and_collect_needs_allow_incomplete() {
     std::fs::write(&edited, serde_json::to_string(&f).unwrap()).unwrap();
     let lone = dir.path().join("lone");
     let o = run_case(&edited, &lone);
-    assert!(text(&o.stderr).contains("gear stage"), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("gear stage"),
+        "{}",
+        text(&o.stderr)
+    );
     std::fs::create_dir_all(out.join("cases")).unwrap();
     std::fs::rename(
         lone.join("cases/b01-y00-s01.error.json"),

@@ -214,7 +214,10 @@ impl<'a> Evaluator<'a> {
 }
 
 /// The integrator settings that record every step of the run `sim` describes (the same step).
-pub(super) fn every_step(model: &GearModel, sim: &GearSimConfig) -> Result<GearSimConfig, StudyError> {
+pub(super) fn every_step(
+    model: &GearModel,
+    sim: &GearSimConfig,
+) -> Result<GearSimConfig, StudyError> {
     let dt_out = 1.0 / sim.output_rate_hz;
     let target = match sim.step_s {
         Some(h) => h,

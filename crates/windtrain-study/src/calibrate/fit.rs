@@ -69,7 +69,12 @@ fn cost_of(r: &[f64]) -> f64 {
 }
 
 /// Solve the damped normal equations on the free parameters; `None` when singular.
-fn damped_step(a: &DMatrix<f64>, g: &DVector<f64>, free: &[usize], lambda: f64) -> Option<Vec<f64>> {
+fn damped_step(
+    a: &DMatrix<f64>,
+    g: &DVector<f64>,
+    free: &[usize],
+    lambda: f64,
+) -> Option<Vec<f64>> {
     let n = free.len();
     let aa = DMatrix::from_fn(n, n, |x, y| {
         let v = a[(free[x], free[y])];
@@ -209,7 +214,11 @@ mod tests {
         // A consistent linear system: Gauss-Newton converges in one or two steps, so the
         // solution equals the truth to round-off of the finite-difference Jacobian (exact for a
         // linear residual up to 1e-10 relative).
-        assert!((f.u[0] - 0.3).abs() < 1e-8 && (f.u[1] - 0.6).abs() < 1e-8, "{:?}", f.u);
+        assert!(
+            (f.u[0] - 0.3).abs() < 1e-8 && (f.u[1] - 0.6).abs() < 1e-8,
+            "{:?}",
+            f.u
+        );
         // A truth outside the box: the fit stops on the bound (u_0 = 1), not beyond it.
         let truth = DVector::from_column_slice(&[1.4, 0.2]);
         p.b = &a * &truth;

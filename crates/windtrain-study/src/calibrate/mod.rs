@@ -613,7 +613,12 @@ pub fn calibrate(
     };
     let mut fits = Vec::new();
     for s in &starts {
-        fits.push(levenberg_marquardt(&mut prob, s.clone(), spec.max_iterations, spec.tolerance)?);
+        fits.push(levenberg_marquardt(
+            &mut prob,
+            s.clone(),
+            spec.max_iterations,
+            spec.tolerance,
+        )?);
     }
     let best_i = (0..fits.len())
         .min_by(|&a, &b| fits[a].cost.total_cmp(&fits[b].cost))
@@ -633,7 +638,10 @@ pub fn calibrate(
     let elsewhere = !others.is_empty();
     let u = best.u.clone();
     let jm = jacobian(&mut prob, &u, &best.r)?;
-    let j: Vec<Vec<f64>> = jm.row_iter().map(|row| row.iter().copied().collect()).collect();
+    let j: Vec<Vec<f64>> = jm
+        .row_iter()
+        .map(|row| row.iter().copied().collect())
+        .collect();
     let p_best = prob.p_of(&u);
     let predicted: Vec<f64> = best.r.iter().zip(&targets).map(|(r, t)| r + t).collect();
     let m = targets.len();
@@ -711,7 +719,11 @@ pub fn calibrate(
     let alternatives: Vec<Alternative> = others
         .iter()
         .map(|f| Alternative {
-            values: params.iter().zip(&f.u).map(|(q, u)| q.value_at(*u)).collect(),
+            values: params
+                .iter()
+                .zip(&f.u)
+                .map(|(q, u)| q.value_at(*u))
+                .collect(),
             max_residual: f.r.iter().fold(0.0, |a: f64, r| a.max(r.abs())),
         })
         .collect();

@@ -297,7 +297,11 @@ fn the_mirror_solution_of_a_pin_error_is_listed() {
     let path = "gearbox.planet_position_error_m[0]";
     let b = base();
     let names = ["whole_rp"];
-    let values = forward(&b.with_values(&[(path.to_string(), 15e-6)]).unwrap(), &names).unwrap();
+    let values = forward(
+        &b.with_values(&[(path.to_string(), 15e-6)]).unwrap(),
+        &names,
+    )
+    .unwrap();
     let spec = CalibrationSpec {
         target: vec![target(names[0], values[0])],
         free: vec![free(path, -1e-4, 1e-4, Some(5e-6))],
@@ -309,9 +313,21 @@ fn the_mirror_solution_of_a_pin_error_is_listed() {
     assert!(!c.unique, "{}", c.uniqueness);
     let mut all: Vec<f64> = c.alternatives.iter().map(|a| a.values[0]).collect();
     all.push(c.parameters[0].value);
-    let pos = all.iter().copied().filter(|v| *v > 0.0).fold(f64::NAN, f64::max);
-    let neg = all.iter().copied().filter(|v| *v < 0.0).fold(f64::NAN, f64::min);
+    let pos = all
+        .iter()
+        .copied()
+        .filter(|v| *v > 0.0)
+        .fold(f64::NAN, f64::max);
+    let neg = all
+        .iter()
+        .copied()
+        .filter(|v| *v < 0.0)
+        .fold(f64::NAN, f64::min);
     assert!((pos - 15e-6).abs() < 0.01 * 15e-6, "{all:?}");
-    assert!((neg / pos + 2.0).abs() < 0.1, "{all:?}: ratio {}", neg / pos);
+    assert!(
+        (neg / pos + 2.0).abs() < 0.1,
+        "{all:?}: ratio {}",
+        neg / pos
+    );
     assert!(c.uniqueness.contains(path), "{}", c.uniqueness);
 }
