@@ -46,6 +46,8 @@ fn nrel() -> Turbine {
     t
 }
 
+// Long on purpose: one bench group per case, listed in the order the report prints them.
+#[allow(clippy::too_many_lines)]
 fn benches(c: &mut Criterion) {
     let t = nrel();
     let op = OperatingPoint::from_tsr(&t, 8.0, 7.5, 0.0);

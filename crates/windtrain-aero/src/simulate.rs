@@ -665,6 +665,7 @@ fn controlled_drivetrain(turbine: &Turbine, mode: ControlMode) -> Result<Drivetr
 /// `psi += dt (Omega_k + Omega_k+1) / 2` (both exact for the held torques); two-mass drivetrain:
 /// its exact propagator ([`crate::drivetrain`]). The pitch command is applied from the next step
 /// (an ideal actuator behind the controller's rate and angle limits).
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 fn simulate_controlled(
     turbine: &Turbine,
     inflow: &dyn Inflow,

@@ -439,6 +439,7 @@ fn csv(rows: &[Vec<String>]) -> String {
 }
 
 /// The CSV tables of the results: `(file name, text)`.
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub fn csv_tables(r: &CampaignResults) -> Vec<(&'static str, String)> {
     let mut out = Vec::new();
     let mut rows = vec![

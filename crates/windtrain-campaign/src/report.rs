@@ -87,6 +87,7 @@ fn warning_lines(r: &CampaignResults) -> Vec<String> {
 }
 
 /// Write the report of `r` (from the folder of manifest `m`) to `path`.
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub fn write(path: &Path, m: &Manifest, r: &CampaignResults) -> Result<(), StudyError> {
     let c = &m.config;
     let cl = &c.climate;

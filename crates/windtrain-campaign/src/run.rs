@@ -323,6 +323,7 @@ fn campaign_gear(
 
 /// Run one case: wind, rotor (with the scenario's controller), gear, and the reductions.
 /// Returns the result and the wall time per stage.
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub fn run_case(
     file: &CaseFile,
     progress: &Progress,

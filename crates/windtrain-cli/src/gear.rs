@@ -232,6 +232,7 @@ fn gyroscopic_frequencies(
     }))
 }
 
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 fn run_modes(a: ModesArgs) -> CliResult {
     let mut cfg = load_config(&a.common)?;
     if let Some(n) = a.planets {

@@ -358,6 +358,8 @@ impl Validate for GearboxConfig {
     /// couplings [1e3, 1e15] N/m, masses [0.01, 1e6] kg, inertias [1e-3, 1e7] kg m^2): beyond them
     /// the stiffness matrix cannot be factored or its spectrum resolved in double precision
     /// (property tests: a 1e-300 N/m mesh validated and then failed in the gear stage).
+    // Long on purpose: literal range checks, read as such by the config-docs generator.
+    #[allow(clippy::too_many_lines)]
     fn validate(&self) -> Result<(), ConfigError> {
         in_range_usize("sun_teeth", self.sun_teeth, 8, 1000)?;
         in_range_usize("planet_teeth", self.planet_teeth, 8, 1000)?;

@@ -101,6 +101,7 @@ pub struct ExactDiscretisation {
 impl ExactDiscretisation {
     /// Discretise `model` at step `step_s` (s); `t_gen` is the drivetrain's generator reference
     /// torque (N m at the sun shaft), ignored with the paper's boundary condition.
+    #[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
     pub fn new(model: &GearModel, step_s: f64, t_gen: f64) -> Result<Self, GearError> {
         if let Some(opt) = exact_unsupported(model) {
             return Err(unsupported_error(opt));
@@ -400,6 +401,7 @@ pub fn exact_step(
 /// The exact-discretisation driver, with the contract of [`crate::integrate`] (the dispatch from
 /// it when `sim.integrator` is `Exact`): the same initial state, output samples, rigid-mode
 /// removal and load sharing at every step (the state each step starts from, then the final one).
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub(crate) fn integrate_exact<R: Recorder>(
     model: &GearModel,
     torque: &TorqueSeries,

@@ -135,6 +135,7 @@ impl GearModel {
 
     /// Natural modes with the conditioning of the eigenproblem (see [`ModalAnalysis`]); an error
     /// when the lowest elastic frequency cannot be computed to [`MODAL_TOLERANCE`].
+    #[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
     pub fn modal_analysis(&self) -> Result<ModalAnalysis, GearError> {
         let n = self.dofs();
         let np = self.layout.planets;

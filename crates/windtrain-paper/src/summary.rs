@@ -231,6 +231,7 @@ fn tie_json(t: &HerringboneTie) -> Value {
 }
 
 /// The summary with stable keys and units (keys of analyses left out with `--only` are absent).
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub fn paper_summary(r: &PaperResults) -> Value {
     let mut out = serde_json::Map::new();
     out.insert("windtrain_version".into(), json!(env!("CARGO_PKG_VERSION")));

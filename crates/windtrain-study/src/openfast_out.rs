@@ -211,6 +211,8 @@ fn bare_unit(u: &str) -> String {
 }
 
 /// Parse the bytes of a binary `.outb`; `path` names the file in errors.
+// Long on purpose: a binary parser reads and checks the file in its own order.
+#[allow(clippy::too_many_lines)]
 pub fn parse_binary(bytes: &[u8], path: &str) -> Result<OpenFastOutput, OpenFastError> {
     let mut c = Cursor {
         bytes,

@@ -264,6 +264,8 @@ fn in_range_open_low(field: &str, value: f64, hi: f64, unit: &str) -> Result<(),
 }
 
 impl Validate for WindConfig {
+    // Long on purpose: literal range checks, read as such by the config-docs generator.
+    #[allow(clippy::too_many_lines)]
     fn validate(&self) -> Result<(), ConfigError> {
         in_range("mean_speed_m_s", self.mean_speed_m_s, 0.1, 100.0, "m/s")?;
         in_range("hub_height_m", self.hub_height_m, 1.0, 1000.0, "m")?;

@@ -666,6 +666,7 @@ pub fn synthesise_line(cfg: &WindConfig, k: usize) -> Result<Vec<Complex32>, Win
 
 /// Generate the wind field of `cfg`: turbulence (if switched on) on the grid plus the analytic
 /// mean flow. With `turbulence = false` this is instant and the field is pure mean flow.
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub fn generate(cfg: &WindConfig, progress: &Progress) -> Result<WindField, WindError> {
     cfg.validate()?;
     let grid = Grid::from_config(cfg);

@@ -24,6 +24,7 @@ const PAPER: &str = "mean r_turbulent 80.37 %, r_tower 10.31 %, r_shear 9.32 % (
     17a,b); in fig. 16a the ranges are [0.91, 23.61] % (shear), [1.31, 28.44] % (shadow), [47.94, \
     93.88] % (turbulence); shadow and shear rates surge when a blade passes the tower.";
 
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub(crate) fn contribution_section(c: &ContributionAnalysis, scenario: &Scenario) -> Section {
     let mut figs = Vec::new();
     for s in &c.signals {

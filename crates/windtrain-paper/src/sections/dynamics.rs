@@ -27,6 +27,7 @@ const PAPER: &str = "internal (ring-planet) forces slightly affected by turbulen
     strongly affected; ring torsional displacement more affected than axial; sun torsional \
     vibration larger than the ring's.";
 
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub(crate) fn dynamics_section(d: &DynamicsComparison, scenario: &Scenario) -> Section {
     let mut figs = Vec::new();
     let fig_of = |name: &str| -> &str {

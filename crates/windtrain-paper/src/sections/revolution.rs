@@ -19,6 +19,7 @@ const PAPER: &str = "torque curves only (no numbers): periodic blade torque with
     torque than shear-only on either side; irregular torque with turbulence, shear still the main \
     factor.";
 
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub(crate) fn revolution_section(rev: &RevolutionTorques, scenario: &Scenario) -> Section {
     let mut figs = Vec::new();
     for (k, case) in rev.cases.iter().enumerate() {

@@ -98,6 +98,7 @@ fn from_first(v: Vec<f64>) -> Vec<f64> {
 }
 
 /// The section of one table: the rows next to the paper's, two figures, and the verdicts.
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub(crate) fn one_factor_section(t: &OneFactorTable, spec: &PaperTable, planets: usize) -> Section {
     let (no, unit, what) = (spec.number, spec.unit, spec.name);
     let paper = spec.paper_rows;

@@ -405,6 +405,7 @@ pub fn with_conditions(base: &Scenario, conditions: &[String]) -> Result<Scenari
     Ok(s)
 }
 
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 fn check_spec(
     base: &Scenario,
     spec: &CalibrationSpec,
@@ -559,6 +560,7 @@ fn check_spec(
 
 /// Calibrate `base` to `spec` (see the module documentation). Gear runs go to the caller's rayon
 /// pool; `progress` cancels between and inside runs.
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub fn calibrate(
     base: &Scenario,
     spec: &CalibrationSpec,

@@ -257,6 +257,8 @@ const MAX_SPEED_M_S: f32 = 150.0;
 /// Parse `.bts` bytes (`name` is used in error messages). Truncated or inconsistent input, and
 /// header values outside physical bounds (steps, heights, hub speed, decoded velocities), are
 /// errors, never a panic or a field used silently.
+// Long on purpose: a binary parser reads and checks the file in its own order.
+#[allow(clippy::too_many_lines)]
 pub fn read_bts_bytes(b: &[u8], name: &str) -> Result<BtsField, WindError> {
     let bad = |m: String| WindError::Format {
         path: name.to_string(),
