@@ -164,7 +164,7 @@ impl Drop for Claim {
 }
 
 /// Claim case `id` of campaign `hash` in `dir` for this process (module doc): under the folder
-/// lock (waited for up to [`CLAIM_LOCK_WAIT_S`] while rivals claim theirs), an exclusive
+/// lock (waited for up to `CLAIM_LOCK_WAIT_S` while rivals claim theirs), an exclusive
 /// `cases/<id>.claim`; a live rival's claim is an error naming it, a dead one's is taken over.
 pub fn claim_case(dir: &Path, hash: &str, id: &str) -> Result<Claim, StudyError> {
     let path = claim_path(dir, id)?;
