@@ -48,12 +48,14 @@ pub(crate) fn reading(t: &HerringboneTie) -> String {
     let stiffest = t
         .rows
         .iter()
-        .filter(|r| r.tie_n_per_m > 0.0 && r.sl.is_some())
+        // A window with pulling meshes has no SL (NaN): the reading quotes valid rows only.
+        .filter(|r| r.tie_n_per_m > 0.0 && r.sl.is_some_and(|v| v.rp_left.is_finite()))
         .max_by(|a, b| a.tie_n_per_m.total_cmp(&b.tie_n_per_m));
     let whole_range = t
         .rows
         .iter()
         .filter_map(|r| r.whole.map(|w| w.k_gamma))
+        .filter(|k| k.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), k| {
             (lo.min(k), hi.max(k))
         });
