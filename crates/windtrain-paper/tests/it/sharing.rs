@@ -15,8 +15,19 @@ fn the_tie_moves_the_per_half_sl_and_leaves_planet_sharing_alone() {
     let t = herringbone_tie(&c, &TIE_STIFFNESSES_N_PER_M, &Progress::new()).unwrap();
     assert_eq!(t.integrator, "exact");
     assert_eq!(t.rows.len(), 4);
-    let sl: Vec<_> = t.rows.iter().map(|r| r.sl.unwrap()).collect();
-    let whole: Vec<_> = t.rows.iter().map(|r| r.whole.unwrap()).collect();
+    // The stiffest tie (1e11 N/m) drives the per-half split past N = 3 (the review's 3.043): its
+    // ring meshes pull, so that window has no SL (NaN since the tensile rule) and is flagged.
+    let last = t.rows.last().unwrap();
+    assert!(last.sl.unwrap().rp_left.is_nan(), "{last:?}");
+    assert!(last.tensile_output_samples.unwrap() > 0, "{last:?}");
+    let valid: Vec<_> = t
+        .rows
+        .iter()
+        .filter(|r| r.sl.unwrap().rp_left.is_finite())
+        .collect();
+    assert_eq!(valid.len(), 3);
+    let sl: Vec<_> = valid.iter().map(|r| r.sl.unwrap()).collect();
+    let whole: Vec<_> = valid.iter().map(|r| r.whole.unwrap()).collect();
     // Tie off is the scenario as fitted: the paper's Table 3 first row. Tolerance: the
     // calibration's 1e-4 (an RK4 fit, tests/it/calibrated.rs) plus the exact integrator's
     // sampling of the maximum between steps (review L1: up to 1.7e-4 on stiff sets).
