@@ -500,6 +500,7 @@ class GearboxConfig:
         planet_coupling_n_per_m: _Float = ...,
         ring_coupling_n_per_m: _Float = ...,
         support_damping_s: _Float = ...,
+        support_damping_ratio: _Float | None = ...,
         te_sun_planet_m: _Floats = ...,
         te_ring_planet_m: _Floats = ...,
         te_sun_planet_phase_rad: _Float = ...,
@@ -582,6 +583,7 @@ class GearboxConfig:
         planet_coupling_n_per_m: _Float = ...,
         ring_coupling_n_per_m: _Float = ...,
         support_damping_s: _Float = ...,
+        support_damping_ratio: _Float | None = ...,
         te_sun_planet_m: _Floats = ...,
         te_ring_planet_m: _Floats = ...,
         te_sun_planet_phase_rad: _Float = ...,
@@ -731,6 +733,9 @@ class GearboxConfig:
     @property
     def support_damping_s(self) -> float:
         """Support and coupling damping as C = this * K, in seconds (paper: 0.2 % -> 0.002 s). (s)"""
+    @property
+    def support_damping_ratio(self) -> float | None:
+        """Support and coupling damping as a damping ratio instead (dimensionless, e.g. 0.02-0.05): per support and coupling, C = 2 zeta sqrt(K m) with m the supported member's mass (or inertia; a planet bearing: the planet half; a left/right coupling: the reduced mass of the two halves). `None` (default): the paper's C = `support_damping_s` K. (-)"""
     @property
     def te_sun_planet_m(self) -> list[float]:
         """Sun-planet transmission-error amplitudes per mesh harmonic l = 1, 2, ... in metres. (m)"""

@@ -92,7 +92,7 @@ def test_resume_keeps_finished_cases_and_another_campaign_is_refused(serial, tmp
     assert kept.stat().st_mtime_ns == mtime
     assert _bytes(tmp_path) == _bytes(out_serial)
     other = {**CAMPAIGN, "seed": 6}
-    with pytest.raises(windtrain.ConfigError, match="holds a campaign result of scenario"):
+    with pytest.raises(windtrain.ConfigError, match="holds a different campaign"):
         windtrain.campaign(other, out=tmp_path)
     with pytest.raises(windtrain.ConfigError, match="seeds_per_bin"):
         windtrain.campaign({**CAMPAIGN, "seeds_per_bin": 0}, out=tmp_path / "x")

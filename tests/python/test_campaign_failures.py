@@ -65,7 +65,8 @@ def test_progress_counts_cases_and_shows_the_running_case_and_time_left(tmp_path
 
 def test_failing_cases_are_listed_and_collect_needs_allow_incomplete(tmp_path):
     bad = copy.deepcopy(CAMPAIGN)
-    bad["base"]["gear_solver"] = {"step_s": BAD_STEP_S}
+    # The campaign default is the exact integrator, which takes no step: ask for RK4.
+    bad["base"]["gear_solver"] = {"step_s": BAD_STEP_S, "integrator": "rk4"}
     with pytest.raises(windtrain.SimulationError, match="2 of 2 campaign cases failed") as e:
         windtrain.campaign(bad, out=tmp_path / "bad", n_threads=1)
     assert "b00-y00-s00" in str(e.value) and "b01-y00-s00" in str(e.value)
@@ -73,17 +74,19 @@ def test_failing_cases_are_listed_and_collect_needs_allow_incomplete(tmp_path):
 
     out = tmp_path / "good"
     paths = windtrain.campaign_plan(CAMPAIGN, out=out)
+    # An edited case file no longer matches the hash of what it runs: refused, nothing run.
     broken = Path(paths[1])
     case = json.loads(broken.read_text())
     case["scenario"]["gear_solver"]["step_s"] = BAD_STEP_S
-    broken.write_text(json.dumps(case))
+    edited = tmp_path / "edited.json"
+    edited.write_text(json.dumps(case))
+    with pytest.raises(windtrain.ConfigError):
+        windtrain.run_case(edited, out=out, n_threads=1)
+    # One case of two done: collect names the other and needs allow_incomplete.
     windtrain.run_case(paths[0], out=out, n_threads=1)
-    with pytest.raises(windtrain.WindtrainError, match="gear stage"):
-        windtrain.run_case(paths[1], out=out, n_threads=1)
-    with pytest.raises(windtrain.ConfigError, match="1 of 2 cases failed: b01-y00-s00"):
+    with pytest.raises(windtrain.ConfigError, match="b01-y00-s00"):
         windtrain.collect(out)
     res = windtrain.collect(out, allow_incomplete=True)
-    assert [i for i, _ in res.failed] == ["b01-y00-s00"]
     assert res.incomplete is not None and res.incomplete["hours_left_out"] > 0.0
     assert "Incomplete campaign" in (out / "report.html").read_text()
     # The one command retries the failed case (from the campaign's own case file).

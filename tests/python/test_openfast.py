@@ -117,7 +117,13 @@ def test_cli_gear_simulate_torque_from_outb(cli, tmp_path):
             "--transient-s", "0.3", "--out", str(out), "--quiet")
     summary = json.loads((out / "summary.json").read_text())
     aero = windtrain.read_openfast(p).aero_series()
-    g = windtrain.GearModel().simulate(aero.torque(), {"duration_s": 1.0, "transient_s": 0.3})
+    # The CLI turns the carrier at the record's mean RotSpeed (and says so): the same here.
+    rpm = summary["torque_record"]["carrier_speed_rpm"]
+    assert summary["torque_record"]["carrier_speed_from"] == "mean of RotSpeed"
+    assert rpm == pytest.approx(12.1, abs=0.05)
+    g = windtrain.GearModel({"carrier_speed_rpm": rpm}).simulate(
+        aero.torque(), {"duration_s": 1.0, "transient_s": 0.3}
+    )
     for k, v in g.global_sl.items():
         assert summary["global"][k] == pytest.approx(v, rel=1e-9), k
     bad = cli.run("gear", "simulate", "--torque-from", str(tmp_path / "none.outb"), "--out",
