@@ -347,25 +347,17 @@ pub fn run_case(
     let t_start = ts.time_s.first().copied().unwrap_or(0.0);
     let time: Vec<f64> = ts.time_s.iter().map(|t| t - t_start).collect();
     let t0 = Instant::now();
-    // The gearbox carries the low-speed-shaft torque at the rotor's speed when the rotor speed is
-    // free (a controlled case), as windtrain_study::gear_stage does.
-    let drive = windtrain_study::pipeline::AeroSeries {
-        shaft_torque_n_m: ts.shaft_torque_n_m.clone(),
-        rotor_speed_rad_s: if ts.shaft_torque_n_m.is_empty() {
-            Vec::new()
-        } else {
-            ts.rotor_speed_series_rad_s.clone()
-        },
-        hub_torque_n_m: ts.hub_torque_n_m.clone(),
-        ..Default::default()
+    // The gearbox carries the low-speed-shaft torque at the rotor's mean speed when the rotor
+    // speed is free (a controlled case), as windtrain_study::gear_stage does.
+    let (torque, speed) = if ts.shaft_torque_n_m.is_empty() {
+        (&ts.hub_torque_n_m, None)
+    } else {
+        (
+            &ts.shaft_torque_n_m,
+            windtrain_study::pipeline::mean_speed_rpm(&ts.rotor_speed_series_rad_s)?,
+        )
     };
-    let gear = campaign_gear(
-        s,
-        &time,
-        windtrain_study::pipeline::gear_input_torque(&drive),
-        windtrain_study::pipeline::carrier_speed_of(&drive)?,
-        progress,
-    )?;
+    let gear = campaign_gear(s, &time, torque, speed, progress)?;
     let mut timing = run.timing_s;
     timing.gear_s = t0.elapsed().as_secs_f64();
 

@@ -334,7 +334,12 @@ pub fn gear_input_torque(aero: &AeroSeries) -> &[f64] {
 /// The gear model's mesh frequency and error phases turn at this one speed (docs/model.md,
 /// "The gearbox in the drivetrain").
 pub fn carrier_speed_of(aero: &AeroSeries) -> Result<Option<f64>, StudyError> {
-    let w = &aero.rotor_speed_rad_s;
+    mean_speed_rpm(&aero.rotor_speed_rad_s)
+}
+
+/// The mean of a rotor-speed series `w` (rad/s) in rpm, `None` when `w` is empty; a mean that
+/// cannot turn the carrier (not positive or not finite) is refused.
+pub fn mean_speed_rpm(w: &[f64]) -> Result<Option<f64>, StudyError> {
     if w.is_empty() {
         return Ok(None);
     }
