@@ -947,3 +947,38 @@ pub fn run_campaign(
     lock.finish_written().map_err(crate::folder::outdir_error)?;
     Ok(r)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The line a bar shows: counts, kept cases, failures, the running ids, and the time left
+    /// only once a computed case has finished (the estimate needs one).
+    #[test]
+    fn status_line_names_the_running_case_and_the_time_left_after_the_first_case() {
+        let s = CampaignStatus::new();
+        s.total.store(3, Ordering::Relaxed);
+        assert_eq!(s.line(), "cases 0/3");
+        *s.started.lock().unwrap() = Some(Instant::now());
+        s.set_running("b00-y00-s00", true);
+        assert_eq!(s.line(), "cases 0/3, running b00-y00-s00");
+        s.set_running("b00-y00-s00", false);
+        s.done.fetch_add(1, Ordering::Relaxed);
+        s.set_running("b01-y00-s00", true);
+        let line = s.line();
+        assert!(
+            line.starts_with("cases 1/3, running b01-y00-s00, about "),
+            "{line}"
+        );
+        assert!(line.ends_with(" s left"), "{line}");
+        s.failed.fetch_add(1, Ordering::Relaxed);
+        assert!(s.detail().starts_with("1 failed, running b01-y00-s00"));
+        // A kept case is counted as done but not as computed: no estimate from it alone.
+        let k = CampaignStatus::new();
+        k.total.store(2, Ordering::Relaxed);
+        *k.started.lock().unwrap() = Some(Instant::now());
+        k.done.store(1, Ordering::Relaxed);
+        k.resumed.store(1, Ordering::Relaxed);
+        assert_eq!(k.line(), "cases 1/2 (1 kept)");
+    }
+}
