@@ -237,7 +237,7 @@ def make_input_fixtures(work: Path) -> None:
     tt = work / "sub" / "tt"
     (tt / "rpm1e6.toml").write_text(
         (tt / "ok.toml").read_text().replace("rotor_speed_rpm = 11.0", "rotor_speed_rpm = 1e6"))
-    for n in ("fifo.bts", "fifo.toml", "fifo.csv", "fifo.outb", "fifo.out"):
+    for n in ("fifo.bts", "fifo.toml", "fifo.csv", "fifo.outb", "fifo.out", "fifo.json"):
         os.mkfifo(work / n)
     (work / "cf_fifo.toml").write_text('base = "fifo.toml"\n')
     rows = "".join(f"{0.05 * k:.2f}\t12.1\t1300.0\n" for k in range(25))

@@ -174,7 +174,7 @@ pub fn read_results_with(
     let mut failed = Vec::new();
     for case in &m.cases {
         let p = result_path(dir, &case.id)?;
-        let Ok(text) = std::fs::read_to_string(&p) else {
+        let Ok(text) = windtrain_core::fsio::read_utf8(&p) else {
             match read_failure(dir, &m.hash, case) {
                 Some(f) => failed.push((case.id.clone(), f.message)),
                 None => missing.push(case.id.clone()),

@@ -240,7 +240,7 @@ pub fn read_case_file(path: &Path) -> Result<CaseFile, StudyError> {
             message,
         })
     };
-    let text = std::fs::read_to_string(path).map_err(|e| StudyError::io(path, e))?;
+    let text = windtrain_core::fsio::read_utf8(path).map_err(|e| StudyError::io(path, e))?;
     let v: serde_json::Value =
         serde_json::from_str(&text).map_err(|e| parse(format!("not a campaign case file: {e}")))?;
     let format = v.get("format").and_then(|f| f.as_str()).unwrap_or("");

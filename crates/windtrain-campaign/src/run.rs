@@ -75,7 +75,7 @@ pub fn error_path(dir: &Path, id: &str) -> Result<PathBuf, StudyError> {
 
 /// The failure record of `case` in `dir`, if there is one of the campaign `hash`.
 pub fn read_failure(dir: &Path, hash: &str, case: &CaseSpec) -> Option<CaseFailure> {
-    let text = std::fs::read_to_string(error_path(dir, &case.id).ok()?).ok()?;
+    let text = windtrain_core::fsio::read_utf8(&error_path(dir, &case.id).ok()?).ok()?;
     let f: CaseFailure = serde_json::from_str(&text).ok()?;
     (f.format == CASE_ERROR_FORMAT && f.campaign_hash == hash && f.case == *case).then_some(f)
 }
@@ -571,7 +571,7 @@ pub fn result_path(dir: &Path, id: &str) -> Result<PathBuf, StudyError> {
 /// Read the manifest of `dir`.
 pub fn read_manifest(dir: &Path) -> Result<Manifest, StudyError> {
     let path = manifest_path(dir);
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = windtrain_core::fsio::read_utf8(&path).map_err(|e| {
         StudyError::io(
             &path,
             format!("{e} (is this a campaign folder? `windtrain campaign` or `plan` writes it)"),
@@ -673,7 +673,7 @@ pub fn plan(c: &ResolvedCampaign, dir: &Path, overwrite: bool) -> Result<Vec<Pat
 
 /// A finished result of `file`'s case in `dir`, if there is one of the same campaign and case.
 pub fn finished(dir: &Path, file: &CaseFile) -> Option<CaseResult> {
-    let text = std::fs::read_to_string(result_path(dir, &file.case.id).ok()?).ok()?;
+    let text = windtrain_core::fsio::read_utf8(&result_path(dir, &file.case.id).ok()?).ok()?;
     let r: CaseResult = serde_json::from_str(&text).ok()?;
     (r.format == CASE_RESULT_FORMAT
         && r.campaign_hash == file.campaign_hash
