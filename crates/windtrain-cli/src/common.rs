@@ -291,10 +291,45 @@ pub fn catch_internal(f: impl FnOnce() -> CliResult) -> CliResult {
             .ok()
             .and_then(|mut g| g.take())
             .unwrap_or_else(|| panic_text(payload.as_ref()));
-        Err(CliError::failed(format!(
-            "internal error (a bug in windtrain): {text}"
-        )))
+        Err(CliError::failed(match resource_refusal(&text) {
+            Some(what) => format!(
+                "the system refused {what} ({text}); raise the limits (ulimit -v, ulimit -u) \
+                 or use fewer threads (--threads 1)"
+            ),
+            None => format!("internal error (a bug in windtrain): {text}"),
+        }))
     })
+}
+
+/// What a panic's text says the operating system refused, when it is a resource limit (a thread
+/// that could not be started under `ulimit -u` / `ulimit -v`) rather than a bug.
+fn resource_refusal(text: &str) -> Option<&'static str> {
+    if text.contains("failed to spawn thread") || text.contains("ThreadPoolBuildError") {
+        Some("a new thread")
+    } else {
+        None
+    }
+}
+
+/// The smallest address-space limit (`ulimit -v`) windtrain starts under, MiB: below about
+/// 24 MiB the C library, the thread stacks or the thread pool cannot be mapped (measured: 20 MiB
+/// fails to build the pool, 25 MiB reaches the first computation's own memory check).
+pub const MIN_ADDRESS_SPACE_MIB: f64 = 32.0;
+
+/// Refuse to start under an address-space limit too small to run anything, with a message that
+/// names the limit, instead of a refused thread or an allocation abort (exit 134) later.
+pub fn check_address_space() -> CliResult {
+    match windtrain_core::fsio::address_space_limit_bytes() {
+        Some(b) if b / 1048576.0 < MIN_ADDRESS_SPACE_MIB => Err(CliError::new(
+            ErrorKind::Input,
+            format!(
+                "the address-space limit (ulimit -v) is {:.0} MiB; windtrain needs at least \
+                 {MIN_ADDRESS_SPACE_MIB:.0} MiB to start (raise it with ulimit -v)",
+                b / 1048576.0
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Ctrl-C sets the cancel flag of the current long computation; a second Ctrl-C exits.
@@ -389,5 +424,20 @@ mod tests {
         let r = catch_internal(|| Err(CliError::input("bad flag")));
         assert_eq!(r.unwrap_err().exit_code(), 2);
         assert!(catch_internal(|| Ok(())).is_ok());
+    }
+
+    /// A refused thread (the texts of std's spawn and rayon's pool build) is a resource limit, and
+    /// the message says what to change; any other panic stays an internal error.
+    #[test]
+    fn refused_threads_are_reported_as_limits_not_bugs() {
+        let r = catch_internal(|| panic!("failed to spawn thread: Os {{ code: 11 }}"));
+        let e = r.unwrap_err().to_string();
+        assert!(
+            e.contains("refused a new thread") && e.contains("ulimit"),
+            "{e}"
+        );
+        assert!(!e.contains("internal error"), "{e}");
+        let r = catch_internal(|| panic!("index out of bounds"));
+        assert!(r.unwrap_err().to_string().contains("internal error"));
     }
 }

@@ -74,7 +74,20 @@ where
             return u8::try_from(e.exit_code()).unwrap_or(2);
         }
     };
-    let result = common::catch_internal(|| match cli.command {
+    let result = common::check_address_space()
+        .and_then(|()| common::catch_internal(|| dispatch(cli.command)));
+    match result {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("windtrain: error: {e}");
+            e.exit_code()
+        }
+    }
+}
+
+/// Run one command.
+fn dispatch(command: Command) -> common::CliResult {
+    match command {
         Command::Config(a) => config::run(a),
         Command::Wind(a) => wind::run(a),
         Command::Rotor(a) => aero::run_rotor(a),
@@ -84,12 +97,5 @@ where
         Command::Paper(a) => study::paper(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Campaign(a) => campaign::run(a),
-    });
-    match result {
-        Ok(()) => 0,
-        Err(e) => {
-            eprintln!("windtrain: error: {e}");
-            e.exit_code()
-        }
     }
 }

@@ -279,6 +279,26 @@ fn eight_runs_on_a_stale_lock_one_proceeds() {
     }
 }
 
+/// Defect 17, second half: under a limit too tight for the thread pool (20 MiB; measured: the
+/// pool's thread stacks fail to map there) the run ended with a refused-thread panic reported as
+/// a bug, or an allocation abort (exit 134). It is now refused at the start, naming the limit.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_tight_address_space_limit_is_refused_at_the_start() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut c = Command::new("sh");
+    c.arg("-c")
+        .arg("ulimit -v 20000 && exec \"$0\" \"$@\"")
+        .arg(env!("CARGO_BIN_EXE_windtrain"))
+        .args(["run", "--quiet", "--out"])
+        .arg(dir.path().join("r"));
+    let o = run_bounded(c, Duration::from_secs(60));
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("ulimit -v") && e.contains("20 MiB"), "{e}");
+    assert!(!e.contains("internal error") && !e.contains("panic"), "{e}");
+}
+
 /// Defect 17: under `ulimit -v 600000` (586 MiB) a 690 MiB field was refused as "needs about
 /// 690 MiB but only 22966 MiB are allowed" (the available memory, not the limit that bit). The
 /// limit is now the smaller of the two and named; the figures in the message must agree.
