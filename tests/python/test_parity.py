@@ -134,7 +134,14 @@ def test_run_write_is_the_cli_run_folder(cli, tiny, tmp_path):
     res = windtrain.run_scenario(tiny, n_threads=1)
     files = res.write(tmp_path / "py")
     names = sorted(Path(f).name for f in files)
-    assert names == ["gear.csv", "rotor.csv", "scenario.toml", "summary.json", "windtrain.out"]
+    assert names == [
+        "gear.csv",
+        "rotor.csv",
+        "scenario.toml",
+        "summary.json",
+        "windtrain.out",
+        "windtrain.outb",
+    ]
     f = tmp_path / "s.toml"
     f.write_text(tiny.to_toml())
     cli.json("run", str(f), "--out", str(tmp_path / "cli"), "--threads", "1")

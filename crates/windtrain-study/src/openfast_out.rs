@@ -646,6 +646,7 @@ impl OpenFastOutput {
             thrust_n,
             power_w,
             hub_mean_speed_m_s,
+            ..AeroSeries::default()
         })
     }
 }
@@ -694,6 +695,104 @@ mod tests {
             a.power_w[0]
         );
         assert!(a.thrust_n.iter().all(|x| x.is_nan()));
+    }
+
+    /// The writer against the fixture written by `tests/python/openfast_fixture.py` (an
+    /// independent implementation of OpenFAST's layout and packing): the same table gives the
+    /// same bytes, header, scaling and packed samples.
+    #[test]
+    fn the_outb_writer_gives_the_fixture_bytes() {
+        let mut ts = crate::timeseries::TimeSeries::new((0..5).map(|k| 0.1 * k as f64).collect());
+        ts.push("RotSpeed", "rpm", vec![12.1; 5]).unwrap();
+        ts.push(
+            "RotTorq",
+            "kN-m",
+            (0..5).map(|k| 4000.0 + 500.0 * k as f64).collect(),
+        )
+        .unwrap();
+        ts.push("Azimuth", "deg", (0..5).map(|k| 72.6 * k as f64).collect())
+            .unwrap();
+        let d = std::env::temp_dir().join(format!("windtrain-outb-fx-{}", std::process::id()));
+        let p = d.join("ramp.outb");
+        ts.write_openfast_outb(&p, "windtrain ramp fixture")
+            .unwrap();
+        let mine = std::fs::read(&p).unwrap();
+        let fixture = std::fs::read(fixture("ramp.outb")).unwrap();
+        assert_eq!(mine, fixture);
+    }
+
+    /// Round trip through the writer and the reader of a turbulent-like torque (a large mean, a
+    /// drivetrain-mode ripple and a slow swing), a negative channel, a constant one and a long
+    /// name (FileID 4). Time: exactly `TimeOut1 + k TimeIncr`, to 1e-12 s here. Values: within
+    /// the bound the writer states, `(1 + ulp_f32(ColOff)) / ColScl`, and the measured worst
+    /// error of the varying channels is within half a step plus the float32 rounding.
+    #[test]
+    fn outb_round_trip_is_within_the_int16_packing() {
+        let n = 2001;
+        let t: Vec<f64> = (0..n).map(|k| 60.0 + 0.05 * k as f64).collect();
+        let mut ts = crate::timeseries::TimeSeries::new(t.clone());
+        let torque: Vec<f64> = t
+            .iter()
+            .map(|t| 4.18e3 + 300.0 * (2.2 * t).sin() + 900.0 * (0.07 * t).cos())
+            .collect();
+        let neg: Vec<f64> = t
+            .iter()
+            .map(|t| -1.0e-3 * (1.0 + (t * 0.3).sin()))
+            .collect();
+        ts.push("RotTorq", "kN m", torque.clone()).unwrap();
+        ts.push("Neg", "rad", neg.clone()).unwrap();
+        ts.push("GenSpeed", "rpm", vec![1173.7; n]).unwrap();
+        let d = std::env::temp_dir().join(format!("windtrain-outb-rt-{}", std::process::id()));
+        let p = d.join("a.outb");
+        ts.write_openfast_outb(&p, "round trip").unwrap();
+        let bytes = std::fs::read(&p).unwrap();
+        assert_eq!(i16::from_le_bytes([bytes[0], bytes[1]]), WITHOUT_TIME);
+        let f = read(&p).unwrap();
+        assert_eq!(f.names, ["RotTorq", "Neg", "GenSpeed"]);
+        assert_eq!(f.units, ["kN*m", "rad", "rpm"]);
+        assert_eq!(f.description, "round trip");
+        for (a, b) in f.time_s.iter().zip(&t) {
+            assert!((a - b).abs() < 1e-12, "{a} {b}");
+        }
+        // ColScl and ColOff as the file holds them: after the header (2 + 4 + 4 + 16 bytes).
+        let f32_at = |i: usize| f32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
+        for (j, orig) in [&torque, &neg, &vec![1173.7; n]].iter().enumerate() {
+            let (scl, off) = (f32_at(26 + 4 * j), f32_at(26 + 12 + 4 * j));
+            let ulp = f64::from(f32::from_bits(off.abs().to_bits() + 1) - off.abs());
+            let bound = (1.0 + ulp) / f64::from(scl);
+            let worst = f.channels[j]
+                .iter()
+                .zip(orig.iter())
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(worst <= bound, "channel {j}: {worst} > {bound}");
+            if j < 2 {
+                // half a step, and the float32 offset's half spacing
+                assert!(
+                    worst <= (0.5 + ulp) / f64::from(scl) * 1.0001,
+                    "{j}: {worst}"
+                );
+            }
+        }
+        // A name longer than OpenFAST's 10 bytes: FileID 4 with the name length, read back.
+        let mut long = crate::timeseries::TimeSeries::new(vec![0.0, 0.5, 1.0]);
+        long.push("ring_L_torsional", "rad", vec![0.0, 1e-4, -1e-4])
+            .unwrap();
+        let p4 = d.join("b.outb");
+        long.write_openfast_outb(&p4, "").unwrap();
+        let b4 = std::fs::read(&p4).unwrap();
+        assert_eq!(i16::from_le_bytes([b4[0], b4[1]]), CHAN_LEN_IN);
+        assert_eq!(read(&p4).unwrap().names, ["ring_L_torsional"]);
+        // Non-finite values and a non-uniform time column are refused, naming what is wrong.
+        let mut bad = crate::timeseries::TimeSeries::new(vec![0.0, 0.5, 1.2]);
+        bad.push("x", "-", vec![0.0; 3]).unwrap();
+        let e = bad.write_openfast_outb(&d.join("c.outb"), "").unwrap_err();
+        assert!(e.to_string().contains("time sample 1"), "{e}");
+        let mut nan = crate::timeseries::TimeSeries::new(vec![0.0, 0.5]);
+        nan.push("GenTq", "kN m", vec![1.0, f64::NAN]).unwrap();
+        let e = nan.write_openfast_outb(&d.join("c.outb"), "").unwrap_err();
+        assert!(e.to_string().contains("channel GenTq: sample 1"), "{e}");
+        assert!(!d.join("c.outb").exists());
     }
 
     #[test]

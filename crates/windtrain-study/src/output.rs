@@ -89,15 +89,39 @@ impl RunSummary {
     }
 }
 
+/// Whether a rotor channel goes into `windtrain.out` (the hub torque, thrust and the OpenFAST
+/// controller and drivetrain channels; not the azimuth, which wraps, nor the per-blade torques).
+fn out_channel(name: &str) -> bool {
+    matches!(
+        name,
+        "HubTorque"
+            | "Thrust"
+            | "RotSpeed"
+            | "GenSpeed"
+            | "GenTq"
+            | "GenPwr"
+            | "RotTorq"
+            | "LSShftTq"
+    ) || name.starts_with("BldPitch")
+}
+
 /// Write a run's outputs to `dir`; returns the files written.
 ///
-/// - `rotor.csv`: time, azimuth, hub and blade torques, thrust, power (rotor time step);
+/// - `rotor.csv`: time, azimuth, hub and blade torques, thrust, power (rotor time step), and in a
+///   controlled run the OpenFAST channels RotSpeed, GenSpeed (rpm), BldPitch1-3 (deg), GenTq,
+///   RotTorq, LSShftTq (kN m), GenPwr (kW) ([`RunResult::aero_table`]);
 /// - `gear.csv`: mesh forces, sl_i(t), displacements (output rate);
-/// - `windtrain.out`: OpenFAST-style table of the hub torque (interpolated to the gear's time
-///   column) and every gear channel;
+/// - `windtrain.out`: OpenFAST-style table of the hub torque, thrust and (controlled runs) the
+///   controller and drivetrain channels of `rotor.csv` (interpolated to the gear's time column)
+///   and every gear channel;
+/// - `windtrain.outb`: the same table as an OpenFAST binary output (FileID 2, or 4 for the long
+///   gear channel names; [`crate::timeseries::TimeSeries::write_openfast_outb`]), for
+///   openfast-io and pCrunch;
 /// - `scenario.toml`: the scenario, to rerun the case;
 /// - `summary.json`: the scenario, the global load sharing and the channel statistics, units in
-///   the key names.
+///   the key names, and `warnings`: every warning of the run (`section`, `message`: the gear
+///   model's, the wind stage's such as a hub sigma_u short of the NTM sigma_1, the rotor's, the
+///   gear stage's torque record), each once, as the command line prints them.
 pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, StudyError> {
     std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
     let mut files = Vec::new();
@@ -112,22 +136,21 @@ pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, StudyError> 
     let mut out = TimeSeries::new(gear.time_s.clone());
     let hub = aero.resampled(&gear.time_s);
     // (The azimuth wraps at 2 pi, so it is not interpolated: it stays in rotor.csv.)
-    for name in ["HubTorque", "Thrust"] {
-        if let Some(c) = hub.channel(name) {
-            out.push(name, &c.unit, c.values.clone())?;
-        }
+    for c in hub.channels.iter().filter(|c| out_channel(&c.name)) {
+        out.push(&c.name, &c.unit, c.values.clone())?;
     }
     for c in gear.channels {
         out.push(&c.name, &c.unit, c.values)?;
     }
+    let description = format!(
+        "windtrain run: {} s, seed {}, hub wind {} m/s",
+        r.scenario.simulation.duration_s, r.scenario.simulation.seed, r.aero.hub_mean_speed_m_s
+    );
     let p = dir.join("windtrain.out");
-    out.write_openfast_out(
-        &p,
-        &format!(
-            "windtrain run: {} s, seed {}, hub wind {} m/s",
-            r.scenario.simulation.duration_s, r.scenario.simulation.seed, r.aero.hub_mean_speed_m_s
-        ),
-    )?;
+    out.write_openfast_out(&p, &description)?;
+    files.push(p);
+    let p = dir.join("windtrain.outb");
+    out.write_openfast_outb(&p, &description)?;
     files.push(p);
     let p = dir.join("scenario.toml");
     let text = windtrain_core::to_string(&r.scenario, windtrain_core::ConfigFormat::Toml)?;
@@ -137,6 +160,7 @@ pub fn write_run(r: &RunResult, dir: &Path) -> Result<Vec<PathBuf>, StudyError> 
         "windtrain_version": env!("CARGO_PKG_VERSION"),
         "scenario": r.scenario,
         "summary": RunSummary::of(r)?,
+        "warnings": r.warnings,
         "units": {
             "load_sharing": "dimensionless",
             "channels": "each entry names its unit",

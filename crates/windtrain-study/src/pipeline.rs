@@ -36,6 +36,22 @@ pub struct AeroSeries {
     /// OpenFAST record's RotSpeed): the carrier turns at its mean. Empty at prescribed speed.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub rotor_speed_rad_s: Vec<f64>,
+    /// Collective pitch per sample, rad, of a controlled run (OpenFAST BldPitch1-3); empty at
+    /// prescribed speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub pitch_rad: Vec<f64>,
+    /// Generator speed on the high-speed shaft per sample, rad/s, of a controlled run (OpenFAST
+    /// GenSpeed); empty at prescribed speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub generator_speed_rad_s: Vec<f64>,
+    /// Generator torque on the high-speed shaft per sample, N m, of a controlled run (OpenFAST
+    /// GenTq); empty at prescribed speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub generator_torque_n_m: Vec<f64>,
+    /// Electrical power per sample, W, of a controlled run (OpenFAST GenPwr); empty at
+    /// prescribed speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub electrical_power_w: Vec<f64>,
     /// Torque of each blade, `[blade][sample]`, N m.
     pub blade_torque_n_m: Vec<Vec<f64>>,
     /// Rotor thrust, N.
@@ -310,6 +326,10 @@ impl AeroSeries {
             } else {
                 Vec::new()
             },
+            pitch_rad: if controlled { ts.pitch_rad } else { Vec::new() },
+            generator_speed_rad_s: ts.generator_speed_rad_s,
+            generator_torque_n_m: ts.generator_torque_n_m,
+            electrical_power_w: ts.electrical_power_w,
             blade_torque_n_m: ts.blade_torque_n_m,
             thrust_n: ts.rotor_thrust_n,
             power_w: ts.power_w,
@@ -362,6 +382,16 @@ pub fn gear_stage(
     aero: &AeroSeries,
     progress: &Progress,
 ) -> Result<GearSeries, StudyError> {
+    gear_stage_warned(scenario, aero, progress).map(|(g, _)| g)
+}
+
+/// [`gear_stage`] with the warnings of its torque record ([`fit_external_torque`]: a re-based
+/// start, a peak far above the gearbox's nominal torque), section `gearbox`.
+fn gear_stage_warned(
+    scenario: &Scenario,
+    aero: &AeroSeries,
+    progress: &Progress,
+) -> Result<(GearSeries, Vec<Warning>), StudyError> {
     let mut cfg = scenario.stage_configs()?;
     if let Some(rpm) = carrier_speed_of(aero)? {
         cfg.gearbox.carrier_speed_rpm = rpm;
@@ -391,7 +421,15 @@ pub fn gear_stage(
     g.load_sharing = load_sharing;
     g.planet_sharing = planet_sharing;
     g.torque_time_shift_s = fit.shift_s;
-    Ok(g)
+    let warnings = fit
+        .warnings
+        .into_iter()
+        .map(|message| Warning {
+            section: "gearbox".into(),
+            message,
+        })
+        .collect();
+    Ok((g, warnings))
 }
 
 /// The central members' displacement channels: (member, side, DOF offset, label, unit).
@@ -518,7 +556,7 @@ pub fn run_scenario(scenario: &Scenario, progress: &Progress) -> Result<RunResul
     let (aero, mut timing, wind_warnings) = aero_stage_warned(scenario, progress)?;
     progress.check()?;
     let t0 = Instant::now();
-    let gear = gear_stage(scenario, &aero, progress)?;
+    let (gear, gear_warnings) = gear_stage_warned(scenario, &aero, progress)?;
     timing.gear_s = t0.elapsed().as_secs_f64();
     Ok(RunResult {
         scenario: scenario.clone(),
@@ -530,6 +568,7 @@ pub fn run_scenario(scenario: &Scenario, progress: &Progress) -> Result<RunResul
         warnings: {
             let mut w = scenario_warnings(scenario)?;
             crate::warnings::merge_warnings(&mut w, wind_warnings);
+            crate::warnings::merge_warnings(&mut w, gear_warnings);
             w
         },
     })
@@ -613,35 +652,59 @@ impl RotorRun {
             ts.push(&format!("RootMxc{}", b + 1), "N m", v.clone())?;
         }
         if !a.shaft_torque_n_m.is_empty() {
-            push_control_channels(&mut ts, a)?;
+            push_control_channels(
+                &mut ts,
+                &ControlSeries {
+                    rotor_speed_rad_s: &a.rotor_speed_series_rad_s,
+                    generator_speed_rad_s: &a.generator_speed_rad_s,
+                    pitch_rad: &a.pitch_rad,
+                    generator_torque_n_m: &a.generator_torque_n_m,
+                    electrical_power_w: &a.electrical_power_w,
+                    shaft_torque_n_m: &a.shaft_torque_n_m,
+                    n_blades: a.blade_torque_n_m.len(),
+                },
+            )?;
         }
         Ok(ts)
     }
 }
 
+/// The controller and drivetrain series of a controlled run, borrowed from a rotor run or an
+/// [`AeroSeries`] (SI units: rad/s, rad, N m, W).
+struct ControlSeries<'a> {
+    rotor_speed_rad_s: &'a [f64],
+    generator_speed_rad_s: &'a [f64],
+    pitch_rad: &'a [f64],
+    generator_torque_n_m: &'a [f64],
+    electrical_power_w: &'a [f64],
+    shaft_torque_n_m: &'a [f64],
+    n_blades: usize,
+}
+
 /// The controller and drivetrain channels of a controlled run, OpenFAST's names and units:
 /// `RotSpeed` and `GenSpeed` (rpm), `BldPitch{b}` (deg, collective), `GenTq` (kN m), `GenPwr`
 /// (kW), `RotTorq` and `LSShftTq` (kN m; the same low-speed-shaft torque, as in ElastoDyn).
-fn push_control_channels(
-    ts: &mut TimeSeries,
-    a: &windtrain_aero::AeroTimeSeries,
-) -> Result<(), StudyError> {
+fn push_control_channels(ts: &mut TimeSeries, a: &ControlSeries<'_>) -> Result<(), StudyError> {
     let scaled = |v: &[f64], k: f64| v.iter().map(|x| x * k).collect::<Vec<f64>>();
     let rpm = 30.0 / std::f64::consts::PI;
-    ts.push("RotSpeed", "rpm", scaled(&a.rotor_speed_series_rad_s, rpm))?;
-    ts.push("GenSpeed", "rpm", scaled(&a.generator_speed_rad_s, rpm))?;
+    ts.push("RotSpeed", "rpm", scaled(a.rotor_speed_rad_s, rpm))?;
+    ts.push("GenSpeed", "rpm", scaled(a.generator_speed_rad_s, rpm))?;
     let pitch_deg: Vec<f64> = a.pitch_rad.iter().map(|x| x.to_degrees()).collect();
-    for b in 0..a.blade_torque_n_m.len() {
+    for b in 0..a.n_blades {
         ts.push(&format!("BldPitch{}", b + 1), "deg", pitch_deg.clone())?;
     }
-    ts.push("GenTq", "kN m", scaled(&a.generator_torque_n_m, 1e-3))?;
-    ts.push("GenPwr", "kW", scaled(&a.electrical_power_w, 1e-3))?;
-    ts.push("RotTorq", "kN m", scaled(&a.shaft_torque_n_m, 1e-3))?;
-    ts.push("LSShftTq", "kN m", scaled(&a.shaft_torque_n_m, 1e-3))
+    ts.push("GenTq", "kN m", scaled(a.generator_torque_n_m, 1e-3))?;
+    ts.push("GenPwr", "kW", scaled(a.electrical_power_w, 1e-3))?;
+    ts.push("RotTorq", "kN m", scaled(a.shaft_torque_n_m, 1e-3))?;
+    ts.push("LSShftTq", "kN m", scaled(a.shaft_torque_n_m, 1e-3))
 }
 
 impl RunResult {
-    /// The rotor loads as a table (time, azimuth, hub and blade torques, thrust, power).
+    /// The rotor loads as a table (`rotor.csv`): time, azimuth, hub and blade torques, thrust,
+    /// power; a controlled run adds the controller and drivetrain channels of `aero.csv`
+    /// (`RotSpeed`, `GenSpeed` in rpm, `BldPitch{b}` in deg, `GenTq`, `RotTorq`, `LSShftTq` in
+    /// kN m, `GenPwr` in kW) when its series carries them all (an [`AeroSeries`] built by hand
+    /// with only a shaft torque keeps the prescribed run's columns).
     pub fn aero_table(&self) -> Result<TimeSeries, StudyError> {
         let a = &self.aero;
         let mut ts = TimeSeries::new(a.time_s.clone());
@@ -653,6 +716,31 @@ impl RunResult {
             &a.thrust_n,
             &a.power_w,
         )?;
+        let n = a.time_s.len();
+        let whole = [
+            &a.shaft_torque_n_m,
+            &a.rotor_speed_rad_s,
+            &a.pitch_rad,
+            &a.generator_speed_rad_s,
+            &a.generator_torque_n_m,
+            &a.electrical_power_w,
+        ]
+        .iter()
+        .all(|v| v.len() == n);
+        if n > 0 && whole {
+            push_control_channels(
+                &mut ts,
+                &ControlSeries {
+                    rotor_speed_rad_s: &a.rotor_speed_rad_s,
+                    generator_speed_rad_s: &a.generator_speed_rad_s,
+                    pitch_rad: &a.pitch_rad,
+                    generator_torque_n_m: &a.generator_torque_n_m,
+                    electrical_power_w: &a.electrical_power_w,
+                    shaft_torque_n_m: &a.shaft_torque_n_m,
+                    n_blades: a.blade_torque_n_m.len().max(1),
+                },
+            )?;
+        }
         Ok(ts)
     }
 

@@ -1,4 +1,5 @@
-//! Time-series tables and their writers: CSV and OpenFAST-style ASCII `.out`.
+//! Time-series tables and their writers: CSV, OpenFAST-style ASCII `.out` and OpenFAST binary
+//! `.outb` ([`TimeSeries::write_openfast_outb`], read back by [`crate::openfast_out`]).
 //!
 //! A [`TimeSeries`] is a time column plus named channels with units. It is the one CSV writer of
 //! windtrain: `windtrain run` (`rotor.csv`, `gear.csv`), `windtrain aero` (`aero.csv`) and
@@ -131,6 +132,98 @@ impl TimeSeries {
         write_file(path, out.as_bytes())
     }
 
+    /// Write an OpenFAST binary `.outb` (what OpenFAST's `WrBinFAST` writes and openfast-io's
+    /// `FASTOutputFile` / pCrunch read): FileID 2 (start time and step, no time column), or
+    /// FileID 4 (the same plus the name length) when a channel name or `(unit)` is longer than
+    /// OpenFAST's 10 bytes; each channel int16-packed over its own range as OpenFAST packs it:
+    /// `ColScl = 65535 / (max - min)` and `ColOff = -32768 - ColScl min` as float32 (a constant
+    /// channel: `ColScl = 1`, `ColOff = -32768 - value`), `packed = round(ColScl x + ColOff)`
+    /// clamped to int16. A reader's `(packed - ColOff) / ColScl` is then within
+    /// `(1 + ulp_f32(ColOff)) / ColScl` of the value written: half a step from the rounding,
+    /// up to half a step more where the float32 scale and offset push the channel's extremes
+    /// past the int16 limits, and half the float32 spacing of the offset (which sets a
+    /// constant channel's resolution). The time column must be uniform (to 1e-6 of a step);
+    /// non-finite values, and values beyond float32, are refused naming the channel. Written to a
+    /// temporary file and renamed when whole.
+    pub fn write_openfast_outb(&self, path: &Path, description: &str) -> Result<(), StudyError> {
+        let bytes = self
+            .outb_bytes(description)
+            .map_err(|m| StudyError::io(path, m))?;
+        write_file(path, &bytes)
+    }
+
+    /// The bytes of [`Self::write_openfast_outb`], or what makes the table unwritable.
+    fn outb_bytes(&self, description: &str) -> Result<Vec<u8>, String> {
+        let t = &self.time_s;
+        let nt = t.len();
+        if nt == 0 || self.channels.is_empty() {
+            return Err(format!(
+                "an .outb needs at least one sample and one channel ({nt} samples, {} channels)",
+                self.channels.len()
+            ));
+        }
+        let too_many = |what: &str, n: usize| format!("{n} {what} do not fit the .outb's i32");
+        let n_chan = i32::try_from(self.channels.len())
+            .map_err(|_| too_many("channels", self.channels.len()))?;
+        let nt_i = i32::try_from(nt).map_err(|_| too_many("samples", nt))?;
+        let (t0, incr) = uniform_step(t)?;
+        let units: Vec<String> = std::iter::once("s")
+            .chain(self.channels.iter().map(|c| c.unit.as_str()))
+            .map(|u| format!("({})", ascii(&u.replace(' ', "*"))))
+            .collect();
+        let names: Vec<String> = std::iter::once("Time".to_string())
+            .chain(self.channels.iter().map(|c| ascii(&c.name)))
+            .collect();
+        let width = names
+            .iter()
+            .chain(&units)
+            .map(String::len)
+            .max()
+            .unwrap_or(0);
+        let (file_id, width) = if width <= OUTB_NAME_LEN {
+            (2i16, OUTB_NAME_LEN)
+        } else {
+            (4i16, width)
+        };
+        let scaling = self
+            .channels
+            .iter()
+            .map(|c| outb_scaling(&c.name, &c.values))
+            .collect::<Result<Vec<_>, _>>()?;
+        let desc = ascii(description);
+        let mut out = Vec::with_capacity(64 + 2 * width * names.len() + 2 * nt * scaling.len());
+        out.extend_from_slice(&file_id.to_le_bytes());
+        if file_id == 4 {
+            let w = i16::try_from(width).map_err(|_| too_many("name bytes", width))?;
+            out.extend_from_slice(&w.to_le_bytes());
+        }
+        out.extend_from_slice(&n_chan.to_le_bytes());
+        out.extend_from_slice(&nt_i.to_le_bytes());
+        out.extend_from_slice(&t0.to_le_bytes());
+        out.extend_from_slice(&incr.to_le_bytes());
+        for (scl, _) in &scaling {
+            out.extend_from_slice(&scl.to_le_bytes());
+        }
+        for (_, off) in &scaling {
+            out.extend_from_slice(&off.to_le_bytes());
+        }
+        let len_desc = i32::try_from(desc.len()).map_err(|_| too_many("description bytes", 0))?;
+        out.extend_from_slice(&len_desc.to_le_bytes());
+        out.extend_from_slice(desc.as_bytes());
+        for s in names.iter().chain(&units) {
+            out.extend_from_slice(format!("{s:<width$}").as_bytes());
+        }
+        for k in 0..nt {
+            for (c, (scl, off)) in self.channels.iter().zip(&scaling) {
+                let p = f64::from(*scl) * c.values[k] + f64::from(*off);
+                // clamped to int16 first, so the cast is exact
+                let q = p.clamp(-32768.0, 32767.0).round() as i16;
+                out.extend_from_slice(&q.to_le_bytes());
+            }
+        }
+        Ok(out)
+    }
+
     /// Resample every channel onto `new_time_s` by linear interpolation (times must increase).
     pub fn resampled(&self, new_time_s: &[f64]) -> TimeSeries {
         TimeSeries {
@@ -146,6 +239,72 @@ impl TimeSeries {
                 .collect(),
         }
     }
+}
+
+/// OpenFAST's channel-name and unit width in an `.outb` of FileID 1-3, bytes.
+const OUTB_NAME_LEN: usize = 10;
+
+/// The start and step of a uniform time column, s: the step is the span over the intervals (a
+/// single sample: step 0); every time must lie within 1e-6 of a step of `t0 + k step`.
+fn uniform_step(t: &[f64]) -> Result<(f64, f64), String> {
+    let n = t.len();
+    if t.iter().any(|v| !v.is_finite()) {
+        return Err("the time column is not finite".into());
+    }
+    if n < 2 {
+        return Ok((t[0], 0.0));
+    }
+    let step = (t[n - 1] - t[0]) / (n - 1) as f64;
+    if step <= 0.0 {
+        return Err(format!(
+            "the time column does not increase ({} .. {} s)",
+            t[0],
+            t[n - 1]
+        ));
+    }
+    for (k, v) in t.iter().enumerate() {
+        let grid = t[0] + k as f64 * step;
+        if (v - grid).abs() > 1e-6 * step {
+            return Err(format!(
+                "time sample {k} at {v} s is off the uniform step {step} s from {} s (an .outb of \
+                 FileID 2 stores the start and the step only)",
+                t[0]
+            ));
+        }
+    }
+    Ok((t[0], step))
+}
+
+/// OpenFAST's int16 packing of one channel: `(ColScl, ColOff)` as float32.
+fn outb_scaling(name: &str, v: &[f64]) -> Result<(f32, f32), String> {
+    if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+        return Err(format!(
+            "channel {name}: sample {k} = {} is not finite",
+            v[k]
+        ));
+    }
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let range = 65535.0 / (hi - lo);
+    let (scl, off) = if hi > lo && (range as f32).is_finite() {
+        let scl = range as f32;
+        (scl, (-32768.0 - f64::from(scl) * lo) as f32)
+    } else {
+        (1.0, (-32768.0 - lo) as f32)
+    };
+    if !off.is_finite() || scl <= 0.0 {
+        return Err(format!(
+            "channel {name}: values {lo} .. {hi} do not fit the .outb's float32 scaling"
+        ));
+    }
+    Ok((scl, off))
+}
+
+/// `s` with every non-ASCII character as `?` (an `.outb` header is ASCII).
+fn ascii(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_ascii() { c } else { '?' })
+        .collect()
 }
 
 /// Linear interpolation of `(x, y)` at the increasing points `at` (clamped at the ends).

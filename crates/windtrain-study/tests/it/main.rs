@@ -9,4 +9,5 @@ mod end_to_end;
 mod exact_gear;
 mod frontends;
 mod properties;
+mod run_outputs;
 mod wind_fit;
