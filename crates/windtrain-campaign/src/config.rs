@@ -162,6 +162,13 @@ pub struct CampaignConfig {
     /// steady rotor and the controller's schedule, [`crate::start`]), so the counted window holds
     /// no start-up swing; false: the base's `aero.control.initial_*` (or the turbine's).
     pub steady_start: bool,
+    /// Keep each case's time series as `DIR/series/<id>.outb` (OpenFAST binary, for pCrunch and
+    /// for inspection): the rotor's and the controller's channels interpolated onto the gear
+    /// stage's output samples, the carrier torque and the mesh forces, the whole record from
+    /// t = 0 ([`crate::run::case_series`]). Off by default (about 5 MB per 600 s case); absent
+    /// from the hash when off, so existing campaigns keep theirs.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub time_series: bool,
     /// The base scenario (path or embedded table; default an empty table). Whatever it leaves
     /// out takes the campaign's defaults (see [`campaign_preset`]): the turbine's default
     /// controller, the IEC wind (Kaimal spectrum, IEC coherence, `scale_iec = "hub"`), the exact
@@ -181,6 +188,7 @@ impl Default for CampaignConfig {
             climate: ClimateConfig::default(),
             fatigue: FatigueSettings::default(),
             steady_start: true,
+            time_series: false,
             base: Some(BaseScenario::Embedded(
                 Value::Object(serde_json::Map::new()),
             )),

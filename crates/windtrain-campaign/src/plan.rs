@@ -65,6 +65,10 @@ pub struct Analysis {
     pub del: DelConfig,
     /// Carrier-torque bin edges of the LDD and K_gamma, N m.
     pub torque_edges_n_m: Vec<f64>,
+    /// Keep the case's time series (`DIR/series/<id>.outb`; the campaign's `time_series`).
+    /// Absent when off, so the case hashes of existing campaigns do not change.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub time_series: bool,
 }
 
 /// Everything one case needs: `windtrain campaign run-case` reads nothing else.
@@ -118,6 +122,7 @@ pub fn analysis(c: &ResolvedCampaign) -> Result<Analysis, StudyError> {
         transient_s: transient_s(c),
         del: f.del.clone(),
         torque_edges_n_m: f.edges(nominal_torque(&c.base)?),
+        time_series: c.config.time_series,
     })
 }
 

@@ -21,7 +21,8 @@
 //! `DIR/cases/<id>.json` (one result per case, written through `windtrain_core::fsio` as the case
 //! finishes), `DIR/cases/<id>.error.json` (a case that failed: its error kind and message; the
 //! other cases go on, a rerun retries it and deletes the record when it succeeds), `DIR/timing/<id>.json` (wall times, kept apart so results are byte-identical run to
-//! run), `DIR/plan/<id>.json` (case files, by `plan`).
+//! run), `DIR/plan/<id>.json` (case files, by `plan`), `DIR/series/<id>.outb` (the case's time
+//! series, OpenFAST binary, when the campaign's `time_series` is on: [`case_series`]).
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -323,11 +324,80 @@ fn campaign_gear(
 
 /// Run one case: wind, rotor (with the scenario's controller), gear, and the reductions.
 /// Returns the result and the wall time per stage.
-#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
 pub fn run_case(
     file: &CaseFile,
     progress: &Progress,
 ) -> Result<(CaseResult, StageTiming), StudyError> {
+    run_case_full(file, progress).map(|(r, t, _)| (r, t))
+}
+
+/// Rotor channels a case's time series keeps: the hub torque, thrust and hub wind, the
+/// aerodynamic root moments and the controller and drivetrain channels (OpenFAST names).
+fn series_channel(name: &str) -> bool {
+    matches!(
+        name,
+        "HubTorque"
+            | "Thrust"
+            | "Power"
+            | "HubWindSpeed"
+            | "RotSpeed"
+            | "GenSpeed"
+            | "GenTq"
+            | "GenPwr"
+            | "RotTorq"
+            | "LSShftTq"
+    ) || ["BldPitch", "RootMyc", "RootMxc"]
+        .iter()
+        .any(|p| name.starts_with(p))
+}
+
+/// A case's time series (`DIR/series/<id>.outb` when the campaign keeps them): the rotor
+/// table's channels of [`series_channel`] (units as in `aero.csv`: N m, N, W, m/s, and the
+/// OpenFAST rpm, deg, kN m, kW) linearly interpolated onto the gear stage's output samples, then
+/// `CarrierTq` (N m, the torque the case's DELs and LDD use) and the mesh forces `Fsp{i}_{L,R}`
+/// and `Frp{i}_{L,R}` (N), on the gear's clock (from 0 s, the whole record with its transient).
+pub fn case_series(
+    run: &windtrain_study::pipeline::RotorRun,
+    gear_time_s: &[f64],
+    carrier_torque_n_m: &[f64],
+    sun_planet_force_n: &LeftRight,
+    ring_planet_force_n: &LeftRight,
+) -> Result<windtrain_study::timeseries::TimeSeries, StudyError> {
+    let table = run.table()?;
+    let t0 = table.time_s.first().copied().unwrap_or(0.0);
+    let rotor_t: Vec<f64> = table.time_s.iter().map(|t| t - t0).collect();
+    let mut ts = windtrain_study::timeseries::TimeSeries::new(gear_time_s.to_vec());
+    for c in table.channels.iter().filter(|c| series_channel(&c.name)) {
+        ts.push(
+            &c.name,
+            &c.unit,
+            interpolate(&rotor_t, &c.values, gear_time_s),
+        )?;
+    }
+    ts.push("CarrierTq", "N m", carrier_torque_n_m.to_vec())?;
+    for (tag, lr) in [("Fsp", sun_planet_force_n), ("Frp", ring_planet_force_n)] {
+        for (side, planets) in [("L", &lr.left), ("R", &lr.right)] {
+            for (p, v) in planets.iter().enumerate() {
+                ts.push(&format!("{tag}{}_{side}", p + 1), "N", v.clone())?;
+            }
+        }
+    }
+    Ok(ts)
+}
+
+/// [`run_case`] with the case's time series when its analysis keeps them ([`case_series`]).
+#[allow(clippy::too_many_lines)] // to be split; listed in docs/architecture.md
+fn run_case_full(
+    file: &CaseFile,
+    progress: &Progress,
+) -> Result<
+    (
+        CaseResult,
+        StageTiming,
+        Option<windtrain_study::timeseries::TimeSeries>,
+    ),
+    StudyError,
+> {
     let s = &file.scenario;
     let a = &file.analysis;
     s.validate()
@@ -525,6 +595,17 @@ pub fn run_case(
     let k_gamma_ring_planet =
         k_gamma_by_torque(&carrier, &whole(&gear.ring_planet_force_n), &edges)
             .map_err(crate::fatigue_error)?;
+    let series = if a.time_series {
+        Some(case_series(
+            &run,
+            &gear.time_s,
+            &gear.carrier_torque_n_m,
+            &gear.sun_planet_force_n,
+            &gear.ring_planet_force_n,
+        )?)
+    } else {
+        None
+    };
     Ok((
         CaseResult {
             format: CASE_RESULT_FORMAT.into(),
@@ -540,6 +621,7 @@ pub fn run_case(
             warnings,
         },
         timing,
+        series,
     ))
 }
 
@@ -566,6 +648,12 @@ pub fn manifest_path(dir: &Path) -> PathBuf {
 /// Path of the result of case `id` under `dir` (the id checked: a name, not a path).
 pub fn result_path(dir: &Path, id: &str) -> Result<PathBuf, StudyError> {
     crate::folder::id_path(dir, "cases", id, ".json")
+}
+
+/// Path of the time series of case `id` under `dir` (`DIR/series/<id>.outb`, written when the
+/// campaign's `time_series` is on).
+pub fn series_path(dir: &Path, id: &str) -> Result<PathBuf, StudyError> {
+    crate::folder::id_path(dir, "series", id, ".outb")
 }
 
 /// Read the manifest of `dir`.
@@ -637,7 +725,7 @@ pub fn prepare_folder(
             });
         }
         crate::folder::refuse_live_claims(dir, "--overwrite")?;
-        for sub in ["cases", "plan", "timing", "results"] {
+        for sub in ["cases", "plan", "timing", "results", "series"] {
             let d = dir.join(sub);
             if d.exists() {
                 std::fs::remove_dir_all(&d).map_err(|e| StudyError::io(&d, e))?;
@@ -761,7 +849,7 @@ pub fn run_case_into(
 /// Run a case whose folder or claim this process holds, writing its result or failure record.
 fn run_claimed(file: &CaseFile, dir: &Path, progress: &Progress) -> Result<CaseResult, StudyError> {
     let err_path = error_path(dir, &file.case.id)?;
-    let (r, timing) = match run_case(file, progress) {
+    let (r, timing, series) = match run_case_full(file, progress) {
         Ok(x) => x,
         Err(e) if e.ends_a_sweep() => return Err(e),
         Err(e) => {
@@ -778,6 +866,19 @@ fn run_claimed(file: &CaseFile, dir: &Path, progress: &Progress) -> Result<CaseR
             return Err(e);
         }
     };
+    if let Some(ts) = series {
+        // before the result: a finished case's series is there
+        ts.write_openfast_outb(
+            &series_path(dir, &file.case.id)?,
+            &format!(
+                "windtrain campaign {} case {}: {} m/s, seed {}",
+                file.campaign_hash,
+                file.case.id,
+                file.case.wind_speed_m_s,
+                file.scenario.simulation.seed
+            ),
+        )?;
+    }
     write_json(&result_path(dir, &file.case.id)?, &r)?;
     write_json(&crate::folder::timing_path(dir, &file.case.id)?, &timing)?;
     if err_path.exists() {

@@ -166,6 +166,7 @@ fn lifetime_del_from_damage_sums_equals_the_one_from_cycles() {
         transient_s: 0.0,
         del: windtrain_fatigue::DelConfig::default(),
         torque_edges_n_m: vec![0.0, 1.0],
+        time_series: false,
     };
     let x1: Vec<f64> = (0..2000)
         .map(|i| {

@@ -469,3 +469,156 @@ fn the_steady_start_holds_the_rated_power_above_rated() {
     assert!(hi.pitch_deg > 15.0, "{hi:?}");
     let _: Option<StudyError> = None;
 }
+
+/// Issue 19: optional per-case time series as OpenFAST `.outb`, so pCrunch-style
+/// post-processing works: off by default (no `series/` folder, and the campaign and case
+/// hashes of a campaign that leaves it out do not change); on, every case leaves
+/// `series/<id>.outb` whose carrier torque, rainflow-counted from the file over the counted
+/// window as an outside tool would, gives the case result's DELs. Tolerance: the int16 packing
+/// moves every sample by at most one step (range / 65535, `TimeSeries::write_openfast_outb`),
+/// so each rainflow range by at most two steps, and a DEL (a power mean of the ranges) by at
+/// most two steps too: 2 x range / 65535 absolute.
+#[test]
+fn case_time_series_are_optional_outb_files_that_give_the_case_dels() {
+    let off = tiny();
+    let mut cfg = CampaignConfig::from_toml(TINY).unwrap();
+    cfg.time_series = false;
+    assert_eq!(cfg.resolve(None).unwrap().hash, off.hash);
+    cfg.time_series = true;
+    cfg.seeds_per_bin = 1;
+    let on = cfg.resolve(None).unwrap();
+    assert_ne!(on.hash, off.hash);
+    let d = Scratch::new("series");
+    let r = run_campaign(
+        &on,
+        &d.0,
+        false,
+        false,
+        &Progress::new(),
+        &CampaignStatus::new(),
+    )
+    .unwrap();
+    let case = &r.cases[0];
+    let path = run::series_path(&d.0, &case.case.id).unwrap();
+    let f = windtrain_study::openfast_out::read(&path).unwrap();
+    for n in [
+        "HubTorque",
+        "Thrust",
+        "HubWindSpeed",
+        "CarrierTq",
+        "Fsp1_L",
+        "Frp3_R",
+    ] {
+        assert!(f.channel(n).is_some(), "{n} not in {:?}", f.names);
+    }
+    let (q, unit) = f.channel("CarrierTq").unwrap();
+    assert_eq!(unit, "N*m");
+    let a = super::plan::analysis(&on).unwrap();
+    let k = f.time_s.partition_point(|t| *t < a.transient_s - 1e-9);
+    let counted = &q[k..];
+    let cycles = windtrain_fatigue::rainflow(counted).unwrap();
+    let lo = q.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let tol = 2.0 * (hi - lo) / 65535.0;
+    let mine = case
+        .fatigue
+        .iter()
+        .find(|c| c.name == "carrier_torque")
+        .unwrap();
+    for d in &mine.del {
+        let from_file = windtrain_fatigue::del_from_cycles(&cycles, d.wohler_exponent, d.n_eq);
+        assert!(
+            (from_file - d.del).abs() <= tol,
+            "m = {}: {from_file} from the file, {} in the result (tol {tol})",
+            d.wohler_exponent,
+            d.del
+        );
+    }
+    // Off by default: no series folder.
+    let d2 = Scratch::new("noseries");
+    let mut one = CampaignConfig::from_toml(TINY).unwrap();
+    one.seeds_per_bin = 1;
+    run_campaign(
+        &one.resolve(None).unwrap(),
+        &d2.0,
+        false,
+        false,
+        &Progress::new(),
+        &CampaignStatus::new(),
+    )
+    .unwrap();
+    assert!(!d2.0.join("series").exists());
+}
+
+/// Issue 19 measurement (docs/campaign.md, "Carrier against aerodynamic torque"): a controlled
+/// NREL 5 MW campaign at 8, 12 and 16 m/s, one seed, 200 s with the default 30 s transient, IEC
+/// wind on a 140 m grid; prints per bin the carrier-torque DEL over the hub aerodynamic-torque
+/// DEL at each Wohler exponent. Before the drivetrain the carrier was driven by the aerodynamic
+/// torque and the ratio was 1 to 1e-6 (the review); the review's own two-mass estimate of the
+/// shaft torque gave 0.60-0.85, 0.33-0.51 and 0.23-0.25. Asserts only what the physics bounds:
+/// the rotor inertia and the controller take torque out, so every ratio is below 1.
+/// `cargo test -p windtrain-campaign --lib carrier_against_aero -- --ignored --nocapture`
+#[test]
+#[ignore = "a measurement of about a minute; run by hand"]
+fn carrier_against_aero_del_ratio_of_a_controlled_nrel5mw_campaign() {
+    let cfg = CampaignConfig::from_toml(
+        r#"
+seed = 19
+seeds_per_bin = 1
+duration_s = 200.0
+[climate]
+cut_in_m_s = 6.0
+cut_out_m_s = 18.0
+bin_width_m_s = 4.0
+[base.turbine]
+kind = "nrel5mw"
+[base.wind]
+grid_width_m = 140.0
+grid_height_m = 140.0
+"#,
+    )
+    .unwrap();
+    let c = cfg.resolve(None).unwrap();
+    let d = Scratch::new("n5ratio");
+    let t0 = std::time::Instant::now();
+    let r = run_campaign(
+        &c,
+        &d.0,
+        false,
+        false,
+        &Progress::new(),
+        &CampaignStatus::new(),
+    )
+    .unwrap();
+    eprintln!("campaign wall time {:.1} s", t0.elapsed().as_secs_f64());
+    for case in &r.cases {
+        let del = |n: &str| {
+            case.fatigue
+                .iter()
+                .find(|f| f.name == n)
+                .unwrap()
+                .del
+                .clone()
+        };
+        let (carrier, hub) = (del("carrier_torque"), del("hub_torque"));
+        let ratios: Vec<String> = carrier
+            .iter()
+            .zip(&hub)
+            .map(|(a, b)| format!("m={}: {:.3}", a.wohler_exponent, a.del / b.del))
+            .collect();
+        eprintln!(
+            "{} m/s: carrier/aero DEL {} (aero DEL m=3 {:.3} MN m)",
+            case.case.wind_speed_m_s,
+            ratios.join(", "),
+            hub[0].del * 1e-6
+        );
+        for (a, b) in carrier.iter().zip(&hub) {
+            assert!(
+                a.del < b.del,
+                "{} m/s m={}",
+                case.case.wind_speed_m_s,
+                a.wohler_exponent
+            );
+        }
+    }
+}
