@@ -81,3 +81,143 @@ fn a_rotor_speed_that_cannot_turn_the_carrier_is_refused() {
     a.rotor_speed_rad_s = vec![f64::NAN, 1.0];
     assert!(carrier_speed_of(&a).is_err());
 }
+
+/// The carrier torque at every output sample.
+#[derive(Default)]
+struct CarrierRec {
+    t: Vec<f64>,
+    q: Vec<f64>,
+}
+
+impl windtrain_gear::Recorder for CarrierRec {
+    fn record(&mut self, model: &windtrain_gear::GearModel, s: &windtrain_gear::Sample<'_>) {
+        self.t.push(s.time_s);
+        self.q
+            .push(model.carrier_torque_n_m(s.displacement, s.velocity));
+    }
+}
+
+/// Amplitude of the component at `f_hz` of `x(t)` over `t >= from_s` (its sine and cosine
+/// projections over whole periods, where a constant projects to zero), in the unit of `x`.
+fn amplitude_at(t: &[f64], x: &[f64], f_hz: f64, from_s: f64) -> f64 {
+    let w = std::f64::consts::TAU * f_hz;
+    let periods = ((t[t.len() - 1] - from_s) * f_hz).floor();
+    let to = from_s + periods / f_hz;
+    let (mut s, mut c, mut n) = (0.0, 0.0, 0.0);
+    for (ti, xi) in t.iter().zip(x).filter(|(t, _)| **t >= from_s && **t < to) {
+        s += xi * (w * ti).sin();
+        c += xi * (w * ti).cos();
+        n += 1.0;
+    }
+    (2.0 * s / n).hypot(2.0 * c / n)
+}
+
+/// Issue 19: the one-way coupling (the 44-DOF gear driven by the drivetrain's shaft torque, its
+/// own compliance and inertia not fed back) against a two-way one (the same gear model in the
+/// loop, `boundary_condition = "drivetrain"`: the paper turbine's rotor inertia on the carrier,
+/// the generator held at its speed, shafts 1000 x stiffer than the gear so that only the gear's
+/// own compliance acts).
+///
+/// Argument: in the loop the rotor inertia J_r rides on the gear's torsional stiffness K_gear
+/// against the held generator, a mode at f_n = sqrt(K_gear / J_r) / 2 pi; an input torque at f
+/// reaches the carrier amplified by H = 1 / (1 - (f / f_n)^2) (lightly damped), where the one-way
+/// coupling passes it with H = 1 (the paper turbine's rigid shaft at fixed speed). K_gear is the
+/// gear's own, from its static solution (K = T^2 / q^T K q: the work of the carrier and sun
+/// torques). The one-way error at a load frequency f is then H - 1.
+///
+/// Checked: the 44-DOF model in the loop, driven at 0.3 Hz (clear of the mode, where H is not
+/// sensitive to the gear's small inertias), gives the closed form's f_n to 3 % (f_n from the
+/// measured amplitude ratio, f / sqrt(1 - 1 / H)); the stated tolerance of the one-way coupling,
+/// 5 %, holds below 1P of the paper turbine (0.183 Hz at 11 rpm: the turbulent, quasi-static
+/// band that carries most of the torque variance). It does **not** hold at 3P and above with the
+/// paper's gearbox: its torsional stiffness at the carrier, 1.47e8 N m/rad, puts the rotor on it
+/// at about 1.05 Hz, near 6P (the figures are printed, and docs/model.md gives them).
+#[test]
+fn the_one_way_coupling_is_within_its_bound_of_the_gear_in_the_loop() {
+    let mut s = Scenario::default();
+    s.gearbox.te_sun_planet_m = vec![];
+    s.gearbox.te_ring_planet_m = vec![];
+    s.gearbox.planet_position_error_m = vec![];
+    let cfg = s.stage_configs().unwrap();
+    let gb = cfg.gearbox.clone();
+    let paper = windtrain_gear::GearModel::new(&gb).unwrap();
+    let t0 = gb.nominal_carrier_torque_n_m();
+    let st = paper.static_solution(t0).unwrap();
+    let q = nalgebra::DVector::from_vec(st.displacement.clone());
+    let energy = (q.transpose() * paper.stiffness_matrix() * &q)[(0, 0)];
+    let k_gear = t0 * t0 / energy;
+    // The same from the wind-up itself: carrier rotation less the sun's over the ratio (the
+    // rigid rotation turns the sun i times the carrier), torsional DOFs in rad.
+    let lay = &paper.layout;
+    let d = &st.displacement;
+    let sun = 0.5
+        * (d[lay.sun(windtrain_gear::Side::Left) + 3]
+            + d[lay.sun(windtrain_gear::Side::Right) + 3]);
+    let windup = d[lay.carrier() + 3] - sun / paper.geometry.ratio;
+    assert!(
+        (t0 / windup / k_gear - 1.0).abs() < 1e-6,
+        "{} vs {k_gear}",
+        t0 / windup
+    );
+    let jr = cfg.turbine.drivetrain.as_ref().unwrap().rotor_inertia_kg_m2;
+    let f_n = (k_gear / jr).sqrt() / std::f64::consts::TAU;
+    let h = |f: f64| 1.0 / (1.0 - (f / f_n).powi(2));
+    let one_p = 11.0 / 60.0;
+    // The gear's stiffness in series with the NREL 5 MW drivetrain's, free-free mode.
+    let n5 = windtrain_aero::Drivetrain::nrel5mw();
+    let ks = n5.torsional_stiffness_n_m_per_rad.unwrap();
+    let ff = n5.torsional_modes().unwrap().free_free_hz;
+    let ff_series = ff * (k_gear / (k_gear + ks)).sqrt();
+    eprintln!(
+        "K_gear {k_gear:.4e} N m/rad; paper rotor (J_r {jr:.4e} kg m^2) on it: f_n {f_n:.4} Hz; \
+         one-way error H - 1 at 1P {:.4}, 3P {:.4}, 6P {:.4}; NREL 5 MW free-free {ff:.4} Hz, \
+         with K_gear in series {ff_series:.4} Hz",
+        h(one_p) - 1.0,
+        h(3.0 * one_p) - 1.0,
+        h(6.0 * one_p).abs() - 1.0
+    );
+    // One-way and two-way runs driven by the same torque, 10 % at f about the nominal.
+    let f = 0.3;
+    let mut sim = cfg.gear_solver.clone();
+    sim.integrator = windtrain_gear::GearIntegrator::Exact;
+    sim.duration_s = 33.0;
+    sim.transient_s = 3.0;
+    sim.output_rate_hz = 50.0;
+    let time_s: Vec<f64> = (0..=3400).map(|k| k as f64 * 0.01).collect();
+    let torque = windtrain_gear::TorqueSeries {
+        torque_n_m: time_s
+            .iter()
+            .map(|t| t0 * (1.0 + 0.1 * (std::f64::consts::TAU * f * t).sin()))
+            .collect(),
+        time_s,
+    };
+    let run = |m: &windtrain_gear::GearModel| {
+        let mut rec = CarrierRec::default();
+        windtrain_gear::integrate(m, &torque, &sim, &Progress::new(), None, &mut rec).unwrap();
+        amplitude_at(&rec.t, &rec.q, f, sim.transient_s)
+    };
+    let one_way = run(&paper);
+    let mut loop_cfg = gb.clone();
+    loop_cfg.boundary_condition = windtrain_gear::BoundaryCondition::Drivetrain;
+    loop_cfg.rotor_inertia_kg_m2 = jr;
+    loop_cfg.low_speed_shaft_n_m_per_rad = 1e3 * k_gear;
+    loop_cfg.high_speed_shaft_n_m_per_rad = 1e3 * k_gear / paper.geometry.ratio.powi(2);
+    loop_cfg.generator_damping_n_m_s_per_rad = 1e9;
+    let two_way = run(&windtrain_gear::GearModel::new(&loop_cfg).unwrap());
+    let measured = two_way / one_way;
+    let f_n_measured = f / (1.0 - 1.0 / measured).sqrt();
+    eprintln!(
+        "carrier amplitude at {f} Hz: one-way {one_way:.4e}, two-way {two_way:.4e} N m, ratio \
+         {measured:.4} (closed form {:.4}); f_n from it {f_n_measured:.4} Hz",
+        h(f)
+    );
+    // The one-way run passes the input: its carrier torque is the input to the carrier's
+    // inertial share (J_c / J_r-scale, far below 1e-3 at 0.3 Hz).
+    assert!((one_way / (0.1 * t0) - 1.0).abs() < 1e-3, "{one_way}");
+    assert!(
+        (f_n_measured / f_n - 1.0).abs() < 0.03,
+        "{f_n_measured} vs {f_n}"
+    );
+    // The stated tolerance of the one-way coupling below 1P: 5 %.
+    assert!(h(one_p) - 1.0 < 0.05);
+}
