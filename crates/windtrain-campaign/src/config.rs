@@ -286,6 +286,36 @@ impl Validate for RawTree {
     }
 }
 
+/// The wind grid extent a campaign gives a turbine whose rotor the scenario's grid `extent_m`
+/// does not cover, m: 1.1 rotor diameters rounded up to 10 m (140 m for the NREL 5 MW's 126 m,
+/// the grid its published TurbSim inputs use); `None` when the grid covers it (the paper
+/// turbine's 77.5 m rotor in the 80 m grid keeps its field) or the turbine cannot be built (the
+/// scenario's own check then names the problem).
+fn grid_for_rotor_m(plain: &Scenario, extent_m: f64) -> Option<f64> {
+    let d = 2.0 * plain.turbine.to_turbine().ok()?.tip_radius_m;
+    (extent_m < d).then(|| (1.1 * d / 10.0).ceil() * 10.0)
+}
+
+/// The user's base `tree` with the wind grid extents it leaves out set to cover the rotor
+/// ([`grid_for_rotor_m`]), before the scenario is checked (an 80 m grid under the NREL 5 MW's
+/// rotor is refused by the check itself, so this cannot wait for the preset).
+fn with_rotor_grid(mut tree: Value) -> Result<Value, ConfigError> {
+    let Ok(unchecked) = serde_json::from_value::<Scenario>(tree.clone()) else {
+        return Ok(tree); // the strict load below reports it
+    };
+    for (path, extent) in [
+        ("wind.grid_width_m", unchecked.wind.grid_width_m),
+        ("wind.grid_height_m", unchecked.wind.grid_height_m),
+    ] {
+        if !gives(&tree, path)
+            && let Some(m) = grid_for_rotor_m(&unchecked, extent)
+        {
+            windtrain_core::config::apply_override(&mut tree, &format!("{path}={m:?}"))?;
+        }
+    }
+    Ok(tree)
+}
+
 /// Whether the user's tree gives the dotted field `path`.
 fn gives(tree: &Value, path: &str) -> bool {
     tree.pointer(&format!("/{}", path.replace('.', "/")))
@@ -301,6 +331,8 @@ fn gives(tree: &Value, path: &str) -> bool {
 /// - `wind.spectrum` and `wind.coherence` (when neither is given): `iec`, the IEC 61400-1 Kaimal
 ///   spectrum with its exponential coherence, as DLC 1.2 asks;
 /// - `wind.scale_iec`: `hub`, the realised hub sigma_u scaled to the NTM sigma_1 of the bin;
+/// - (before it, `with_rotor_grid`) `wind.grid_width_m`, `wind.grid_height_m`: when the
+///   scenario's grid does not cover the rotor, 1.1 rotor diameters rounded up to 10 m;
 /// - `gear_solver.integrator`: `exact` where the gearbox allows it (constant mesh stiffness, no
 ///   contact loss; `windtrain_gear::discrete::exact_unsupported`), else `rk4`.
 pub fn campaign_preset(tree: &Value, plain: &Scenario) -> Result<Value, ConfigError> {
@@ -346,6 +378,7 @@ pub fn campaign_preset(tree: &Value, plain: &Scenario) -> Result<Value, ConfigEr
 
 /// The base scenario of the user's tree with the campaign's defaults below it.
 fn base_with_preset(tree: Value) -> Result<Scenario, ConfigError> {
+    let tree = with_rotor_grid(tree)?;
     let plain = windtrain_core::config::load_value::<Scenario>(tree.clone(), &[])?;
     let mut full = campaign_preset(&tree, &plain)?;
     windtrain_core::config::merge(&mut full, tree);

@@ -552,7 +552,7 @@ fn case_time_series_are_optional_outb_files_that_give_the_case_dels() {
 
 /// Issue 19 measurement (docs/campaign.md, "Carrier against aerodynamic torque"): a controlled
 /// NREL 5 MW campaign at 8, 12 and 16 m/s, one seed, 200 s with the default 30 s transient, IEC
-/// wind on a 140 m grid; prints per bin the carrier-torque DEL over the hub aerodynamic-torque
+/// wind on the 140 m grid the campaign gives it; prints per bin the carrier-torque DEL over the hub aerodynamic-torque
 /// DEL at each Wohler exponent. Before the drivetrain the carrier was driven by the aerodynamic
 /// torque and the ratio was 1 to 1e-6 (the review); the review's own two-mass estimate of the
 /// shaft torque gave 0.60-0.85, 0.33-0.51 and 0.23-0.25. Asserts only what the physics bounds:
@@ -572,9 +572,6 @@ cut_out_m_s = 18.0
 bin_width_m_s = 4.0
 [base.turbine]
 kind = "nrel5mw"
-[base.wind]
-grid_width_m = 140.0
-grid_height_m = 140.0
 "#,
     )
     .unwrap();
@@ -621,4 +618,30 @@ grid_height_m = 140.0
             );
         }
     }
+}
+
+/// Issue 19 (the review's trap): a campaign of a turbine whose rotor the scenario's default 80 m
+/// grid does not cover (the NREL 5 MW, 126 m) gets a grid of 1.1 diameters rounded up to 10 m,
+/// 140 m (it was refused until both extents were typed in); one the user gives is kept, and the
+/// paper turbine (77.5 m) keeps the 80 m grid, so its campaigns and hashes do not change.
+#[test]
+fn a_turbine_larger_than_the_default_grid_gets_a_grid_that_covers_it() {
+    let n5 = CampaignConfig::from_toml("[base.turbine]\nkind = \"nrel5mw\"\n")
+        .unwrap()
+        .resolve(None)
+        .unwrap();
+    assert_eq!(n5.base.wind.grid_width_m, 140.0);
+    assert_eq!(n5.base.wind.grid_height_m, 140.0);
+    windtrain_core::Validate::validate(&n5.base).unwrap();
+    let given = CampaignConfig::from_toml(
+        "[base.turbine]\nkind = \"nrel5mw\"\n[base.wind]\ngrid_width_m = 150.0\n",
+    )
+    .unwrap()
+    .resolve(None)
+    .unwrap();
+    assert_eq!(given.base.wind.grid_width_m, 150.0);
+    assert_eq!(given.base.wind.grid_height_m, 140.0);
+    let paper = CampaignConfig::default().resolve(None).unwrap();
+    assert_eq!(paper.base.wind.grid_width_m, 80.0);
+    assert_eq!(paper.base.wind.grid_height_m, 80.0);
 }
