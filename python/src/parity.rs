@@ -284,6 +284,25 @@ fn run_from(result: &Bound<'_, PyAny>) -> PyResult<RunResult> {
         planet_sharing: planet_sharing.clone(),
         torque_time_shift_s: 0.0,
     };
+    // summary.json lists the run's warnings: the object's own when it keeps them (`section:
+    // message` texts), else the scenario's (the gear model's), as the CLI's run has them.
+    let kept = result
+        .getattr("warnings")
+        .ok()
+        .and_then(|w| w.extract::<Vec<String>>().ok());
+    let warnings = match kept {
+        Some(list) => list
+            .iter()
+            .map(|s| {
+                let (section, message) = s.split_once(": ").unwrap_or(("", s));
+                windtrain::study::Warning {
+                    section: section.into(),
+                    message: message.into(),
+                }
+            })
+            .collect(),
+        None => windtrain::study::scenario_warnings(&scenario).py_err()?,
+    };
     Ok(RunResult {
         scenario,
         aero,
@@ -291,7 +310,7 @@ fn run_from(result: &Bound<'_, PyAny>) -> PyResult<RunResult> {
         load_sharing,
         planet_sharing,
         timing_s: depy(&result.getattr("timing_s")?, "timing_s")?,
-        warnings: Vec::new(),
+        warnings,
     })
 }
 
