@@ -10,7 +10,8 @@
 //! - [`report`]: SVG figures and the self-contained HTML page (no physics);
 //! - [`study`]: the scenario that chains the stages, sweeps, calibration;
 //! - [`paper`]: the paper's analyses and their report;
-//! - [`campaign`]: IEC design-load campaigns over a wind climate.
+//! - [`campaign`]: IEC design-load campaigns over a wind climate;
+//! - [`rating`]: ISO 6336 safety factors and damage per mesh, ISO 281 planet-bearing life.
 
 pub use windtrain_aero as aero;
 pub use windtrain_campaign as campaign;
@@ -18,6 +19,7 @@ pub use windtrain_core as core;
 pub use windtrain_fatigue as fatigue;
 pub use windtrain_gear as gear;
 pub use windtrain_paper as paper;
+pub use windtrain_rating as rating;
 pub use windtrain_report as report;
 pub use windtrain_study as study;
 pub use windtrain_wind as wind;
