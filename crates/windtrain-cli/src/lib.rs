@@ -16,6 +16,7 @@ mod campaign;
 mod common;
 mod config;
 mod gear;
+mod rate;
 mod study;
 mod wind;
 
@@ -57,6 +58,9 @@ enum Command {
     Calibrate(calibrate::Args),
     /// IEC 61400-1 design-load campaign (DLC 1.2): run, plan, run one case, collect.
     Campaign(campaign::Args),
+    /// ISO 6336 safety factors per mesh and ISO 281 planet-bearing life, at rated torque or over
+    /// a campaign's load duration distribution.
+    Rate(rate::Args),
 }
 
 /// Parse `args` (the program name first, as `std::env::args_os` gives them), run the command,
@@ -84,6 +88,7 @@ where
         Command::Paper(a) => study::paper(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Campaign(a) => campaign::run(a),
+        Command::Rate(a) => rate::run(a),
     });
     match result {
         Ok(()) => 0,

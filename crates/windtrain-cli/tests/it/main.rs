@@ -14,6 +14,7 @@ mod frontends_cli;
 mod gear_cli;
 mod probes_cli;
 mod process_folder;
+mod rate_cli;
 mod relative_paths;
 mod study_cli;
 mod wind_cli;

@@ -1,0 +1,218 @@
+//! `windtrain rate`: the point rating with a given or simulated K_gamma, the rating over a
+//! campaign folder's LDD, rating.json in the output folder, bad input named with exit code 2.
+
+#![allow(clippy::unwrap_used)] // test helpers: a failed write or parse is a failed test
+
+use std::path::Path;
+use std::process::Command;
+
+fn windtrain() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_windtrain"))
+}
+
+fn json(out: &std::process::Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn rate(args: &[&str], out: &Path) -> std::process::Output {
+    windtrain()
+        .args(["rate", "--quiet", "--format", "json"])
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+/// S_H and S_F of every gear of the point rating, mesh by mesh.
+fn safety(v: &serde_json::Value, key: &str) -> Vec<f64> {
+    v["meshes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|m| m["rating"]["gears"].as_array().unwrap().clone())
+        .map(|g| g[key].as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn point_rating_writes_rating_json_and_scales_with_torque() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = json(&rate(&["--k-gamma", "1.1"], &dir.path().join("a")));
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("a/rating.json")).unwrap())
+            .unwrap();
+    assert_eq!(file, a, "rating.json is the JSON summary");
+    assert_eq!(a["k_gamma_source"], "given (--k-gamma)");
+    assert_eq!(a["point"]["meshes"][0]["mesh"], "sun-planet");
+    assert_eq!(a["point"]["meshes"][1]["mesh"], "ring-planet");
+    let l10 = a["point"]["bearing"]["l10_h"].as_f64().unwrap();
+    assert!(l10 > 0.0);
+    // Four times the torque with K_v, K_Hbeta, K_Halpha given: S_H halves, S_F quarters,
+    // L10 falls as 4^(-10/3) (closed forms through the command).
+    let fixed = [
+        "--set",
+        "rating.dynamic_factor=1.05",
+        "--set",
+        "rating.face_load_factor=1.2",
+        "--set",
+        "rating.transverse_load_factor=1.1",
+        "--k-gamma",
+        "1.1",
+    ];
+    let t = 1.0e6;
+    let one = json(&rate(
+        &[&fixed[..], &["--torque-n-m", &t.to_string()]].concat(),
+        &dir.path().join("b"),
+    ));
+    let four = json(&rate(
+        &[&fixed[..], &["--torque-n-m", &(4.0 * t).to_string()]].concat(),
+        &dir.path().join("c"),
+    ));
+    for (x, y) in safety(&one["point"], "s_h")
+        .iter()
+        .zip(safety(&four["point"], "s_h"))
+    {
+        assert!((x / y - 2.0).abs() < 1e-9, "{x} {y}");
+    }
+    for (x, y) in safety(&one["point"], "s_f")
+        .iter()
+        .zip(safety(&four["point"], "s_f"))
+    {
+        assert!((x / y - 4.0).abs() < 1e-9, "{x} {y}");
+    }
+    let (b1, b4) = (
+        one["point"]["bearing"]["l10_h"].as_f64().unwrap(),
+        four["point"]["bearing"]["l10_h"].as_f64().unwrap(),
+    );
+    assert!((b1 / b4 / 4f64.powf(10.0 / 3.0) - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn default_run_takes_k_gamma_from_the_gear_simulation() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = windtrain()
+        .args(["rate", "--quiet", "--out"])
+        .arg(dir.path().join("r"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    for s in [
+        "S_H",
+        "S_F",
+        "sun-planet",
+        "ring-planet",
+        "planet bearing row",
+        "L10",
+    ] {
+        assert!(text.contains(s), "{s} missing in\n{text}");
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("r/rating.json")).unwrap())
+            .unwrap();
+    assert!(
+        v["k_gamma_source"]
+            .as_str()
+            .unwrap()
+            .starts_with("gear run")
+    );
+    // The paper gearbox with its pin-free default errors shares unequally but mildly.
+    for k in v["point"]["k_gamma"].as_array().unwrap() {
+        let k = k.as_f64().unwrap();
+        assert!((1.0..1.5).contains(&k), "K_gamma {k}");
+    }
+}
+
+/// A campaign folder with what `rate` reads: the manifest's gearbox and the results' LDD and
+/// K_gamma maxima (a one-bin LDD: the nominal torque for 20 years at 11 rpm).
+fn fake_campaign(dir: &Path, torque: f64, k_gamma: &str) {
+    std::fs::create_dir_all(dir.join("results")).unwrap();
+    std::fs::write(
+        dir.join("campaign.json"),
+        r#"{"config": {"base": {"gearbox": {}}}}"#,
+    )
+    .unwrap();
+    let hours = 20.0 * 8766.0;
+    let revs = hours * 60.0 * 11.0;
+    let ldd = serde_json::json!({
+        "bins": [{"lower_n_m": torque - 1.0, "upper_n_m": torque + 1.0, "level_n_m": torque,
+                  "time_s": hours * 3600.0, "revolutions": revs,
+                  "cumulative_time_s": hours * 3600.0, "cumulative_revolutions": revs}],
+        "time_below_s": 0.0, "time_above_s": 0.0, "revolutions_below": 0.0,
+        "revolutions_above": 0.0, "total_time_s": hours * 3600.0, "total_revolutions": revs});
+    let results = format!(
+        r#"{{"ldd": {ldd}, "k_gamma_sun_planet": {{"k_gamma_max": {k_gamma}}},
+            "k_gamma_ring_planet": {{"k_gamma_max": {k_gamma}}}}}"#
+    );
+    std::fs::write(dir.join("results/campaign_results.json"), results).unwrap();
+}
+
+#[test]
+fn campaign_ldd_of_one_bin_equals_the_point_rating() {
+    let dir = tempfile::tempdir().unwrap();
+    let camp = dir.path().join("camp");
+    let t = 1.302e6;
+    fake_campaign(&camp, t, "1.08");
+    let v = json(&rate(
+        &[
+            "--campaign",
+            camp.to_str().unwrap(),
+            "--torque-n-m",
+            &t.to_string(),
+        ],
+        &dir.path().join("r"),
+    ));
+    assert_eq!(v["k_gamma_source"], "the campaign's largest per mesh");
+    assert!((v["spectrum"]["life_scale"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    // One bin held for the design life: the Miner safety factor at the design life is the point
+    // rating's (the S-N curve is the life-factor curve), and the damage is positive.
+    let point_h = safety(&v["point"], "s_h");
+    let spec: Vec<f64> = v["spectrum"]["meshes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|m| m["gears"].as_array().unwrap().clone())
+        .map(|g| g["s_h"].as_f64().unwrap())
+        .collect();
+    for (p, s) in point_h.iter().zip(&spec) {
+        assert!((p / s - 1.0).abs() < 1e-6, "{p} {s}");
+    }
+    // No K_gamma in the results: named, exit 2.
+    fake_campaign(&camp, t, "null");
+    let out = rate(
+        &["--campaign", camp.to_str().unwrap()],
+        &dir.path().join("r2"),
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--k-gamma"));
+}
+
+#[test]
+fn bad_input_is_named_with_exit_code_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&[&str], &str); 4] = [
+        (
+            &["--set", "rating.accuracy_grade=2", "--k-gamma", "1.1"],
+            "rating.accuracy_grade",
+        ),
+        (&["--k-gamma", "0.5"], "k_gamma_sun_planet = 0.5"),
+        (&["--k-gamma", "1.1", "--torque-n-m", "NaN"], "--torque-n-m"),
+        (&["--campaign", "/nonexistent/campaign"], "campaign.json"),
+    ];
+    for (i, (args, name)) in cases.iter().enumerate() {
+        let out = rate(args, &dir.path().join(format!("o{i}")));
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(name), "{args:?}: {err}");
+    }
+}
