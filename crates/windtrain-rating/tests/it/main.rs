@@ -1,0 +1,4 @@
+//! The integration tests of `windtrain-rating` in one test binary, `it`: `cargo test -p
+//! windtrain-rating --test it rating::` runs the rating file.
+
+mod rating;
