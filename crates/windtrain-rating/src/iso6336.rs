@@ -457,7 +457,7 @@ pub fn rate_pair(p: &PairGeometry, load: &MeshLoad, cfg: &RatingConfig) -> PairR
     let ft = load.tangential_force_n;
     let d1 = d.d_m[0] * 1e3;
     let v = PI * d1 * load.pinion_speed_rpm.abs() / 60000.0;
-    let ka = computed_free("K_A", cfg.application_factor);
+    let ka = given_value("K_A", cfg.application_factor);
     let kg = Factor {
         symbol: "K_gamma",
         value: load.k_gamma,
@@ -522,7 +522,7 @@ pub fn rate_pair(p: &PairGeometry, load: &MeshLoad, cfg: &RatingConfig) -> PairR
     }
 }
 
-fn computed_free(symbol: &'static str, v: f64) -> Factor {
+fn given_value(symbol: &'static str, v: f64) -> Factor {
     Factor {
         symbol,
         value: v,

@@ -280,18 +280,27 @@ pub struct LoadSpectrum {
 
 impl LoadSpectrum {
     /// The bins of a campaign's LDD (bin centres, revolutions, time), its total time as the
-    /// duration.
+    /// duration. Revolutions above the highest edge (the LDD's overflow) become one more bin at
+    /// that edge, a lower bound of their torque; those below the lowest edge are left out.
     pub fn from_ldd(ldd: &LoadDuration, source: &str) -> Self {
+        let mut bins: Vec<SpectrumBin> = ldd
+            .bins
+            .iter()
+            .map(|b| SpectrumBin {
+                torque_n_m: b.level_n_m,
+                carrier_revolutions: b.revolutions,
+                hours: b.time_s / 3600.0,
+            })
+            .collect();
+        if let Some(top) = ldd.bins.last().filter(|_| ldd.revolutions_above > 0.0) {
+            bins.push(SpectrumBin {
+                torque_n_m: top.upper_n_m,
+                carrier_revolutions: ldd.revolutions_above,
+                hours: ldd.time_above_s / 3600.0,
+            });
+        }
         LoadSpectrum {
-            bins: ldd
-                .bins
-                .iter()
-                .map(|b| SpectrumBin {
-                    torque_n_m: b.level_n_m,
-                    carrier_revolutions: b.revolutions,
-                    hours: b.time_s / 3600.0,
-                })
-                .collect(),
+            bins,
             duration_h: ldd.total_time_s / 3600.0,
             source: source.into(),
         }

@@ -284,6 +284,16 @@ fn spectrum_from_ldd_and_monotone_in_load() {
     let cfg = RatingConfig::default();
     let stage = paper_stage(&cfg);
     let sp = LoadSpectrum::from_ldd(&ldd, "test LDD");
+    assert_eq!(sp.bins.len(), 4, "no overflow, no extra bin");
+    // An overflow becomes a bin at the top edge.
+    let over = LoadDuration {
+        revolutions_above: 50.0,
+        time_above_s: 3600.0,
+        ..ldd.clone()
+    };
+    let so = LoadSpectrum::from_ldd(&over, "overflow");
+    assert_eq!(so.bins[4].torque_n_m, 1.4e6);
+    assert_eq!(so.bins[4].carrier_revolutions, 50.0);
     let r = rate_spectrum(&stage, &sp, 11.0, [1.1, 1.1], &cfg).unwrap();
     assert!(rel(r.life_scale, 20.0) < 1e-12);
     // More load sharing error, more damage and less margin, for every gear.
