@@ -39,6 +39,45 @@ impl PyWindField {
     }
 }
 
+/// A number in at most 6 significant digits for a repr (`0.1` for the f32 `0.10000000149`).
+fn short(x: f64) -> String {
+    let s = format!("{x:.6}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    s.to_string()
+}
+
+/// Refuse "fluctuations" whose mean is nearer the configured mean speed than zero: total
+/// velocities (e.g. `xarray.open_dataset("field.nc").u`) given by mistake, which would add the
+/// mean flow twice. A turbulent component's mean over the whole box is a small fraction of its
+/// sigma, itself well below half the mean speed for any IEC class, so no real field is refused.
+fn check_zero_mean(data: &[f32], mean_speed_m_s: f64) -> PyResult<()> {
+    let per = data.len() / 3;
+    if per == 0 {
+        return Ok(());
+    }
+    for (c, name) in ["u", "v", "w"].iter().enumerate() {
+        let sum: f64 = data[c * per..(c + 1) * per].iter().map(|&x| f64::from(x)).sum();
+        let mean = sum / per as f64;
+        if mean.abs() > 0.5 * mean_speed_m_s {
+            return Err(config_error(
+                Some("fluctuations"),
+                format!(
+                    "invalid argument `fluctuations`: the {name} component has mean {mean:.4} m/s, \
+                     more than half the mean speed {mean_speed_m_s} m/s; fluctuations have about \
+                     zero mean (from_arrays adds the mean flow). For total velocities, as \
+                     to_xarray() and write(\".nc\") hold them, use WindField.from_xarray or \
+                     windtrain.read_wind"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// A read-only numpy view of `data` shaped `shape`, kept alive by `owner`.
 fn readonly_view<'py>(
     owner: Bound<'py, PyAny>,
@@ -252,8 +291,8 @@ impl PyWindField {
         let [_, nt, ny, nz] = self.inner.shape();
         format!(
             "WindField(nt={nt}, ny={ny}, nz={nz}, dt_s={}, hub_mean_speed_m_s={}, seed={})",
-            self.inner.dt_s(),
-            self.inner.hub_mean_speed_m_s(),
+            short(self.inner.dt_s()),
+            short(self.inner.hub_mean_speed_m_s()),
             self.inner.config().seed
         )
     }
@@ -279,6 +318,7 @@ impl PyWindField {
         }
         // Logical (C) order whatever the memory layout.
         let data: Vec<f32> = a.iter().copied().collect();
+        check_zero_mean(&data, cfg.mean_speed_m_s)?;
         let f = WindField::from_fluctuations(&cfg, data).map_err(|e| match e {
             WindError::InvalidArgument { message, .. } => WindError::InvalidArgument {
                 argument: "fluctuations".into(),
@@ -287,6 +327,21 @@ impl PyWindField {
             other => other,
         });
         Ok(PyWindField::new(f.py_err()?))
+    }
+
+    /// A field from an xarray Dataset of total velocities `u`, `v`, `w` on (time, y, z), as
+    /// `to_xarray()` gives it or `xarray.open_dataset` reads a `write("x.nc")` file; `config`
+    /// (a `WindConfig` or dict) defaults to the Dataset's `windtrain_config` attribute. The
+    /// configuration's mean flow is taken off, so the field's `u` equals the Dataset's `u`.
+    #[staticmethod]
+    #[pyo3(signature = (dataset, config = None))]
+    fn from_xarray<'py>(
+        py: Python<'py>,
+        dataset: &Bound<'py, PyAny>,
+        config: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        py.import("windtrain._xarray")?
+            .call_method1("wind_from_dataset", (dataset, config))
     }
 
     /// Pickles as its configuration: unpickling regenerates the field, which is bit-identical
@@ -423,12 +478,12 @@ impl PyBtsField {
     fn __repr__(&self) -> String {
         let g = &self.inner.grid;
         format!(
-            "BtsField(nt={}, ny={}, nz={}, dt_s={:?}, hub_mean_speed_m_s={:?})",
+            "BtsField(nt={}, ny={}, nz={}, dt_s={}, hub_mean_speed_m_s={})",
             g.nt,
             g.ny(),
             g.nz(),
-            g.dt_s,
-            self.inner.hub_speed_m_s
+            short(g.dt_s),
+            short(self.inner.hub_speed_m_s)
         )
     }
 
@@ -564,7 +619,7 @@ pub fn generate_wind(
         windtrain::wind::generate(&cfg, p)
     })?
     .py_err()?;
-    crate::errors::warn_all(py, &f.report().warnings)?;
+    crate::warn::warn_user(py, &f.report().warnings)?;
     Ok(PyWindField::new(f))
 }
 

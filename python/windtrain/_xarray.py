@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Any
+import os
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # pragma: no cover - typing only
+    from windtrain._windtrain import WindField
 
 
 def wind_to_xarray(field: Any) -> Any:
@@ -53,21 +57,146 @@ def wind_to_cf(field: Any) -> Any:
     return ds
 
 
+def _netcdf_engine() -> str:
+    """The first netCDF engine xarray can use here, or ImportError naming what to install."""
+    import importlib.util
+
+    for module, engine in (("netCDF4", "netcdf4"), ("h5netcdf", "h5netcdf"), ("scipy", "scipy")):
+        if importlib.util.find_spec(module) is not None:
+            return engine
+    raise ImportError(
+        "writing or reading .nc needs a netCDF engine: pip install netCDF4 "
+        "(or windtrain[netcdf], which brings xarray and netCDF4)"
+    )
+
+
+def _new_part_file(path: str) -> str:
+    """Create an empty, unique ``<path>.<random>.part`` beside ``path`` with ``os.open``'s mode
+    0666 less the umask (0644 under the usual 022, as ``.bts`` and ``.npz`` get it), where
+    ``tempfile.mkstemp`` would always make 0600. The netCDF writer truncates it in place, which
+    keeps the mode."""
+    import secrets
+
+    while True:
+        tmp = f"{path}.{secrets.token_hex(6)}.part"
+        try:
+            fd = os.open(tmp, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666)
+        except FileExistsError:
+            continue
+        os.close(fd)
+        return tmp
+
+
 def write_netcdf(field: Any, path: Any) -> None:
     """Write the field as netCDF (CF-1.8 names and units) through xarray, to a temporary name in
-    the same folder renamed when whole."""
-    import os
-    import tempfile
+    the same folder renamed when whole, with the umask's mode (as ``.bts`` and ``.npz``). The
+    global attribute ``windtrain_config`` holds the field's WindConfig as JSON, so
+    :func:`windtrain.read_wind` rebuilds the same field."""
+    import json
 
-    ds = wind_to_cf(field)
-    path = os.fspath(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(suffix=".nc.part", dir=folder)
-    os.close(fd)
     try:
-        ds.to_netcdf(tmp)
+        import xarray  # noqa: F401
+    except ImportError as e:
+        raise ImportError("writing .nc needs xarray and netCDF4: pip install windtrain[netcdf]") from e
+    engine = _netcdf_engine()
+    ds = wind_to_cf(field)
+    cfg = getattr(field, "config", None)
+    if cfg is not None:
+        ds.attrs["windtrain_config"] = json.dumps(cfg.to_dict())
+    path = os.fspath(path)
+    tmp = _new_part_file(os.path.abspath(path))
+    try:
+        ds.to_netcdf(tmp, engine=engine)
         os.replace(tmp, path)
     except BaseException:
         if os.path.exists(tmp):
             os.remove(tmp)
         raise
+
+
+def wind_from_dataset(ds: Any, config: Any = None, *, source: str = "dataset") -> WindField:
+    """A ``WindField`` from an xarray Dataset with total velocities ``u``, ``v``, ``w`` on
+    (time, y, z), as :meth:`WindField.to_xarray` and ``write("x.nc")`` give it.
+
+    ``config`` (a ``WindConfig`` or dict) defaults to the Dataset's ``windtrain_config``
+    attribute (``write("x.nc")`` stores it)."""
+    import json
+
+    import numpy as np
+
+    from windtrain._windtrain import ConfigError
+
+    if config is None:
+        text = ds.attrs.get("windtrain_config")
+        if text is None:
+            raise ConfigError(f"{source}: no windtrain_config attribute; give config= (a WindConfig "
+                              "or dict with the grid, dt and mean flow the velocities were made with)")
+        config = json.loads(text)
+    missing = [c for c in ("u", "v", "w") if c not in ds.variables]
+    if missing:
+        raise ConfigError(f"{source}: no variable {', '.join(missing)}; a wind Dataset has u, v, w "
+                          "on (time, y, z)")
+    vel = np.stack([np.asarray(ds[c].transpose("time", "y", "z").values, dtype=np.float32) for c in "uvw"])
+    coords = {n: np.asarray(ds[n].values, dtype=np.float64) for n in ("time", "y", "z")}
+    return wind_from_totals(config, vel, coords, source)
+
+
+def wind_from_totals(config: Any, vel: Any, coords: dict[str, Any], source: str) -> WindField:
+    """A ``WindField`` from total velocities ``vel`` (3, nt, ny, nz) on ``coords`` (``time``,
+    ``y``, ``z``) made with ``config`` (a ``WindConfig`` or dict).
+
+    The configuration's mean flow (shear on u, no tower shadow: what ``u`` holds) is taken off to
+    leave the fluctuations. For |u'| below the local mean speed (Sterbenz: u in [m/2, 2m]) the
+    float32 subtraction is exact, so the rebuilt field's ``u`` equals the file's bit for bit. The
+    grid must be the configuration's, else ``ConfigError`` naming the coordinate and the source."""
+    import numpy as np
+
+    from windtrain._windtrain import ConfigError, WindConfig, WindField
+
+    if isinstance(config, dict):
+        config = WindConfig.from_dict(config)
+    want_shape = (3, max(0, round(config.duration_s / config.dt_s)), config.grid_ny, config.grid_nz)
+    if tuple(vel.shape) != want_shape:
+        raise ConfigError(f"{source}: velocities of shape {tuple(vel.shape)}, but the configuration's "
+                          f"grid is (3, nt, ny, nz) = {want_shape}")
+    # The mean flow alone (zero fluctuations) on the same grid: its u is the shear profile.
+    zero = WindField.from_arrays(config, np.zeros(vel.shape, dtype=np.float32))
+    for name, want in (("y", zero.y), ("z", zero.z), ("time", zero.t)):
+        have = coords[name]
+        tol = 1e-6 * max(1.0, float(np.abs(want).max(initial=0.0)))
+        if have.shape != want.shape or not np.allclose(have, want, rtol=0.0, atol=tol):
+            raise ConfigError(f"{source}: coordinate {name} ({have.size} values from {have[:1]}) is not "
+                              f"the configuration's ({want.size} values from {want[:1]})")
+    mean = np.asarray(zero.u[:, :1], dtype=np.float32)  # (3, 1, ny, nz): u's shear, v = w = 0
+    return WindField.from_arrays(config, vel - mean)
+
+
+def read_wind(path: str | os.PathLike[str]) -> WindField:
+    """A ``WindField`` from a ``.nc`` or ``.npz`` file ``WindField.write`` wrote (``.bts``:
+    :func:`windtrain.read_bts`); its ``u`` equals the written field's."""
+    import json
+
+    import numpy as np
+
+    from windtrain._windtrain import ConfigError
+
+    path = os.fspath(path)
+    ext = os.path.splitext(path)[1].lower()
+    if ext == ".nc":
+        try:
+            import xarray as xr
+        except ImportError as e:
+            raise ImportError("reading .nc needs xarray and netCDF4: pip install windtrain[netcdf]") from e
+        with xr.open_dataset(path, engine=_netcdf_engine()) as ds:
+            return wind_from_dataset(ds.load(), source=path)
+    if ext == ".npz":
+        with np.load(path, allow_pickle=False) as z:
+            missing = [k for k in ("u", "t", "y", "z", "config_json") if k not in z.files]
+            if missing:
+                raise ConfigError(f"{path}: not a windtrain wind .npz (no {', '.join(missing)})")
+            config = json.loads(bytes(z["config_json"]).decode("utf-8"))
+            coords = {"time": z["t"], "y": z["y"], "z": z["z"]}
+            return wind_from_totals(config, np.asarray(z["u"], dtype=np.float32), coords, path)
+    if ext == ".bts":
+        raise ConfigError(f"{path}: a TurbSim file; read it with windtrain.read_bts")
+    raise ConfigError(f"{path}: unknown extension {ext or '(none)'}; read_wind knows .nc and .npz")
