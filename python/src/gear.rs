@@ -8,7 +8,7 @@ use windtrain::gear::{GearModel, TorqueSeries};
 
 use crate::config_class;
 use crate::convert::to_py;
-use crate::errors::{PyResultExt, SimulationError, config_error, warn_all};
+use crate::errors::{PyResultExt, SimulationError, config_error};
 use crate::runner;
 
 config_class!(
@@ -80,7 +80,7 @@ impl PyGearModel {
         let cfg = PyGearboxConfig::extract_arg(config, "config")?;
         let inner = GearModel::new(&cfg).py_err()?;
         // The model's checks (e.g. mesh stiffness against ISO 6336) as WindtrainWarning.
-        warn_all(py, &inner.warnings)?;
+        crate::warn::warn_user(py, &inner.warnings)?;
         Ok(PyGearModel { config: cfg, inner })
     }
 
@@ -183,8 +183,13 @@ impl PyGearModel {
     }
 
     /// Simulate under a carrier torque: a constant (N m), or `(time_s, torque_n_m)` arrays
-    /// (linear interpolation); `sim` is a `GearSimConfig`, a dict or None. A dict of arrays:
-    /// displacement (dofs, nt), mesh_force_n and sl (meshes, nt), the global SL (eq. 40), ...
+    /// (linear interpolation; a record that starts late is re-based to t = 0 with a warning, one
+    /// that does not cover `sim.duration_s` is refused); `sim` is a `GearSimConfig`, a dict or
+    /// None. Returns a `GearRun`: `time_s` (nt,); `sun_planet_force_n`, `ring_planet_force_n`
+    /// (N), `sl_sun_planet`, `sl_ring_planet` (eq. 39), each (2 sides, n_planets, nt);
+    /// `displacement` (dofs, nt) named by `dof_names`; `bearing_force_n`; `global_sl` and
+    /// `peak_to_peak` by `sp_left` .. `rp_right` (eq. 40); `load_sharing`, `planet_sharing`;
+    /// `step_s` and the step counts. `to_dataframe()` and `to_xarray()` label them.
     #[pyo3(signature = (torque, sim = None, *, n_threads = None, progress = false))]
     fn simulate<'py>(
         &self,
@@ -220,7 +225,7 @@ impl PyGearModel {
                 "torque",
             )
             .py_err()?;
-            crate::errors::warn_all(py, &fit.warnings)?;
+            crate::warn::warn_user(py, &fit.warnings)?;
         }
         let threads = runner::threads_arg(n_threads)?;
         let m = &self.inner;

@@ -23,6 +23,7 @@ mod paper;
 mod parity;
 mod pipeline;
 mod runner;
+mod warn;
 mod wind;
 
 use pyo3::prelude::*;

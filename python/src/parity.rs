@@ -16,7 +16,7 @@ use windtrain::study::timeseries::Channel;
 
 use crate::PyScenario;
 use crate::convert::vec_item;
-use crate::errors::{PyResultExt, config_error, warn_all};
+use crate::errors::{PyResultExt, config_error};
 use crate::runner;
 
 /// The paper's analyses as `windtrain paper` runs them: the verdicts, the summary and the writer
@@ -172,7 +172,7 @@ pub fn paper_report(
     }
     // The report's cases share the base scenario's gearbox: its warnings once, as the CLI.
     let warnings = windtrain::study::scenario_warnings(&s).py_err()?;
-    warn_all(
+    crate::warn::warn_user(
         py,
         &warnings.iter().map(|w| w.to_string()).collect::<Vec<_>>(),
     )?;

@@ -11,7 +11,7 @@ use windtrain::study::{SweepAxis, Warning};
 
 use crate::PyScenario;
 use crate::convert::{arr1, arr2, left_right, vec_item};
-use crate::errors::{PyResultExt, config_error, warn_all};
+use crate::errors::{PyResultExt, config_error};
 use crate::runner;
 
 /// Rotor loads as a dict of arrays.
@@ -93,7 +93,7 @@ pub fn run_dict(py: Python<'_>, r: RunResult) -> PyResult<Bound<'_, PyDict>> {
 /// Emit the library's warnings as `WindtrainWarning`, each once.
 fn emit(py: Python<'_>, warnings: &[Warning]) -> PyResult<()> {
     let texts: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
-    warn_all(py, &texts)
+    crate::warn::warn_user(py, &texts)
 }
 
 /// Rotor loads from a mapping with the keys of [`aero_dict`] (an `AeroSeries` or a dict).
@@ -205,7 +205,7 @@ pub fn gear_stage<'py>(
     emit(py, &windtrain::study::scenario_warnings(&s).py_err()?)?;
     if g.torque_time_shift_s != 0.0 {
         // The series started late (an OpenFAST record): driven from its first sample, said so.
-        crate::errors::warn_all(
+        crate::warn::warn_user(
             py,
             &[format!(
                 "aero series: the record starts at {} s; the gear is driven from its first \
@@ -313,7 +313,7 @@ pub fn sweep<'py>(
         for (i, e) in failures.iter().take(5) {
             text.push_str(&format!("\n  case {i} {:?}: {e}", result.cases[*i].values));
         }
-        warn_all(py, &[text])?;
+        crate::warn::warn_user(py, &[text])?;
     }
     let cases = result.cases.clone();
     let load_sharing = result.load_sharing();
@@ -374,8 +374,27 @@ fn _gear_channels(n_planets: usize) -> Vec<(String, &'static str)> {
     windtrain::study::pipeline::gear_channels(n_planets)
 }
 
+/// Numeric entries `names` of a DISCON.IN (`"nrel5mw"`: the bundled NREL 5 MW file, else a
+/// path), as `{name: value}` in the file's units: what `steady_points(control=...)` reads.
+/// Errors name the file, the entry and its line, as for a controlled run.
+#[pyfunction]
+fn _discon_values(spec: &str, names: Vec<String>) -> PyResult<std::collections::BTreeMap<String, f64>> {
+    use windtrain::aero::discon::Discon;
+    let d = if spec == "nrel5mw" {
+        Discon::nrel5mw()
+    } else {
+        Discon::read(std::path::Path::new(spec))
+    }
+    .py_err()?;
+    names
+        .into_iter()
+        .map(|n| d.number(&n).map(|v| (n, v)).py_err())
+        .collect()
+}
+
 /// Add this module's functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(_discon_values, m)?)?;
     m.add_function(wrap_pyfunction!(_gear_channels, m)?)?;
     m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(aero_stage, m)?)?;

@@ -94,3 +94,13 @@ def sigint_raises():
     finally:
         signal.signal(signal.SIGINT, old)
 
+
+
+@pytest.fixture(autouse=True)
+def _each_warning_anew():
+    """windtrain shows each warning message once per process; a test that checks a warning must
+    not depend on whether an earlier test already triggered the same message."""
+    from windtrain import _warnings
+
+    _warnings._forget()
+    yield
