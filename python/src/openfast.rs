@@ -42,9 +42,35 @@ pub fn openfast_aero(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Bound
     crate::pipeline::aero_dict(py, a)
 }
 
+/// The same rotor loads from an `OpenFastOutput`'s data in memory (its `path`, `description`,
+/// `names`, `units`, `time_s`, `data`), so `aero_series()` works after the file is gone, after
+/// `os.chdir`, or on a Dask worker that has only the pickled object.
+#[pyfunction]
+pub fn openfast_aero_data<'py>(
+    py: Python<'py>,
+    output: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let get = |k: &str| output.get_item(k);
+    let data: Vec<Vec<f64>> = get("data")?
+        .call_method0("tolist")?
+        .extract()
+        .map_err(|e| config_error(Some("data"), format!("OpenFAST data: {e}")))?;
+    let f = openfast_out::OpenFastOutput {
+        path: get("path")?.extract()?,
+        description: get("description")?.extract()?,
+        names: get("names")?.extract()?,
+        units: get("units")?.extract()?,
+        time_s: get("time_s")?.call_method0("tolist")?.extract()?,
+        channels: data,
+    };
+    let a = py.detach(|| f.to_aero_series()).map_err(py_err)?;
+    crate::pipeline::aero_dict(py, a)
+}
+
 /// Add this module's functions.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(read_openfast_out, m)?)?;
     m.add_function(wrap_pyfunction!(openfast_aero, m)?)?;
+    m.add_function(wrap_pyfunction!(openfast_aero_data, m)?)?;
     Ok(())
 }

@@ -40,6 +40,8 @@ pub fn threads_arg(n_threads: Option<i64>) -> PyResult<Option<usize>> {
 struct Bar<'py> {
     class: Bound<'py, PyAny>,
     label: String,
+    /// What the bar counts (`"steps"`, `"cases"`, ...; `windtrain._progress.unit_for`).
+    unit: String,
     bar: Option<Bound<'py, PyAny>>,
     shown_done: u64,
     shown_total: u64,
@@ -48,13 +50,16 @@ struct Bar<'py> {
 impl<'py> Bar<'py> {
     fn new(py: Python<'py>, label: &str) -> PyResult<Self> {
         // Raises the ImportError that names the extra when tqdm is missing, before any work.
-        let class = py
-            .import("windtrain._progress")?
-            .getattr("bar_class")?
-            .call0()?;
+        let module = py.import("windtrain._progress")?;
+        let class = module.getattr("bar_class")?.call0()?;
+        let unit = module
+            .getattr("unit_for")?
+            .call1((label,))?
+            .extract::<String>()?;
         Ok(Bar {
             class,
             label: label.to_string(),
+            unit,
             bar: None,
             shown_done: 0,
             shown_total: 0,
@@ -79,6 +84,7 @@ impl<'py> Bar<'py> {
             }
             let kwargs = pyo3::types::PyDict::new(self.class.py());
             kwargs.set_item("desc", &self.label)?;
+            kwargs.set_item("unit", format!(" {}", self.unit))?;
             kwargs.set_item("total", total)?;
             self.bar = Some(self.class.call((), Some(&kwargs))?);
             self.shown_total = total;

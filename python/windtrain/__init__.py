@@ -17,7 +17,8 @@ cancelled call; all derive from ``WindtrainError``. File-system failures are ``O
 configuration file that cannot be read is ``ConfigFileError``, both a ``ConfigError`` and an
 ``OSError``). The
 class follows the same classification as the CLI's exit code (2 = ``ConfigError``). Warnings
-(e.g. a mesh stiffness far from ISO 6336) are emitted once each as ``WindtrainWarning``.
+(e.g. a mesh stiffness far from ISO 6336) are ``WindtrainWarning``, each message once per
+process and attributed to the caller's line; the paper's own documented defaults give none.
 """
 
 from windtrain._api import aero_stage, gear_stage, run_scenario, sweep
@@ -62,7 +63,8 @@ from windtrain.results import (
     steady_points,
 )
 
-from windtrain import paper, plot  # noqa: E402  (windtrain.paper.*, windtrain.plot.*)
+from windtrain._xarray import read_wind  # noqa: E402
+from windtrain import fatigue, paper, plot  # noqa: E402  (windtrain.fatigue.*, .paper.*, .plot.*)
 from windtrain.paper import PaperReport, Verdict  # noqa: E402
 from windtrain.paper import report as paper_report  # noqa: E402  (windtrain paper, from Python)
 
@@ -80,6 +82,7 @@ __all__ = [
     "generate_wind",
     "WindField",
     "read_bts",
+    "read_wind",
     "BtsField",
     "read_openfast",
     "OpenFastOutput",
@@ -111,6 +114,7 @@ __all__ = [
     "contribution_rates",
     "integrated_shares",
     "rate_of_change",
+    "fatigue",
     "paper",
     "paper_report",
     "PaperReport",

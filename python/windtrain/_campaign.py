@@ -180,6 +180,13 @@ class CampaignResults(Mapping[str, Any]):
         df = _pd().DataFrame(
             [{key: v for key, v in b.items() if key != "planet_mean_load_n"} for b in k["bins"]]
         )
+        # An empty bin has no K_gamma: NaN in a float column and NA in a nullable boolean one,
+        # not None in object columns.
+        for col in df.columns:
+            if col.startswith("exceeds"):
+                df[col] = df[col].astype("boolean")
+            elif col.startswith("k_gamma"):
+                df[col] = df[col].astype("float64")
         df.attrs["units"] = {"lower_n_m": "N m", "upper_n_m": "N m", "k_gamma_mean": "-"}
         df.attrs["standard_k_gamma"] = k["standard_k_gamma"]
         df.attrs["n_planets"] = k["n_planets"]

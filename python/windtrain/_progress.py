@@ -47,3 +47,31 @@ def bar_class() -> Any:
         except ImportError:
             pass
     return std.tqdm
+
+
+#: What each labelled bar counts. A stage's own count: the wind synthesis counts its frequency
+#: lines, the rotor its time steps, the gear its output samples, a Cp table its points, sweeps and
+#: paper analyses their cases. A pipeline's bar sums its stages' counts ("steps").
+_UNITS = {
+    "wind": "frequencies",
+    "rotor": "steps",
+    "gear": "samples",
+    "Cp table": "points",
+    "run": "steps",
+    "wind+rotor": "steps",
+    "calibrate": "samples",
+    "sweep": "cases",
+    "stiffness grid": "cases",
+    "one-factor table": "cases",
+    "seeds": "cases",
+    "wind bins": "cases",
+    "effect runs": "cases",
+    "figs 9-11": "steps",
+    "case": "steps",
+    "paper": "steps",
+}
+
+
+def unit_for(label: str) -> str:
+    """The unit the bar labelled ``label`` counts (tqdm's ``unit``); ``"steps"`` if unknown."""
+    return _UNITS.get(label, "steps")

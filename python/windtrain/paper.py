@@ -164,7 +164,7 @@ def one_factor_table(
         _scenario(scenario),
         parameter,
         None if values is None else np.asarray(values, dtype=np.float64),
-        effects=effects,
+        effects=dict(effects) if isinstance(effects, Mapping) else effects,
         label=label,
         n_threads=n_threads,
         progress=progress,
@@ -234,6 +234,11 @@ class Verdict:
         return f"[{self.section_id}] {self.agreement.value}: {self.claim}"
 
 
+def _with_agreement(d: Mapping[str, str]) -> dict[str, Any]:
+    """A verdict's fields with ``agreement`` as the :class:`Agreement` enum."""
+    return {**d, "agreement": Agreement(d["agreement"])}
+
+
 class PaperReport:
     """The paper's analyses as ``windtrain paper`` runs them (from :func:`report`): the verdicts
     as objects, the summary as a dict (key for key ``summary.json``) and :meth:`write`, which
@@ -248,7 +253,7 @@ class PaperReport:
         """Every verdict, in report order."""
         if self._verdicts is None:
             self._verdicts = [
-                Verdict(**{**d, "agreement": Agreement(d["agreement"])})
+                Verdict(**_with_agreement(d))
                 for d in self._native.verdicts()
             ]
         return list(self._verdicts)

@@ -95,6 +95,22 @@ class _Summary:
     def _repr_pretty_(self, p: Any, cycle: bool) -> None:  # IPython
         p.text(repr(self))
 
+    def __eq__(self, other: object) -> bool:
+        """Equal when of the same class with equal fields (arrays by value, NaN equal to NaN),
+        so a result compares equal to itself after a pickle round trip."""
+        if type(other) is not type(self):
+            return NotImplemented
+        assert isinstance(other, _Summary)
+        mine, theirs = self.keys(), other.keys()
+        return mine == theirs and all(_same(self[k], other[k]) for k in mine)
+
+    # Results hold mutable numpy arrays: not hashable.
+    __hash__ = None  # type: ignore[assignment]
+
+    def __dir__(self) -> list[str]:
+        """Methods and fields, so ``result.<TAB>`` completes every field in IPython."""
+        return sorted(set(super().__dir__()) | {k for k in self.keys() if k.isidentifier()})
+
 
 def _xr() -> Any:
     return _import("xarray", "xarray")
@@ -149,6 +165,84 @@ def _import(name: str, extra: str) -> Any:
         raise ImportError(f"this needs {name}: pip install {name} (or windtrain[{extra}])") from e
 
 
+#: OpenFAST output channels of windtrain's rotor series: windtrain name -> (channel, unit,
+#: factor from SI). ElastoDyn / ServoDyn / AeroDyn / InflowWind names as OpenFAST writes them, so
+#: pCrunch channel lists (``RotSpeed``, ``BldPitch1``, ``GenPwr``, ``RootMyc1`` ...) work
+#: unchanged. Per-blade names carry ``{b}`` (1-based).
+OPENFAST_CHANNELS: dict[str, tuple[str, str, float]] = {
+    "azimuth_rad": ("Azimuth", "deg", 180.0 / np.pi),
+    "rotor_speed_series_rad_s": ("RotSpeed", "rpm", 30.0 / np.pi),
+    "pitch_rad": ("BldPitch{b}", "deg", 180.0 / np.pi),
+    "generator_speed_rad_s": ("GenSpeed", "rpm", 30.0 / np.pi),
+    "generator_torque_n_m": ("GenTq", "kN-m", 1e-3),
+    "electrical_power_w": ("GenPwr", "kW", 1e-3),
+    "shaft_torque_n_m": ("RotTorq", "kN-m", 1e-3),
+    "hub_torque_n_m": ("RtAeroMxh", "N-m", 1.0),
+    "rotor_thrust_n": ("RtAeroFxh", "N", 1.0),
+    "thrust_n": ("RtAeroFxh", "N", 1.0),
+    "power_w": ("RtAeroPwr", "W", 1.0),
+    "rotor_wind_speed_m_s": ("RtVAvgxh", "m/s", 1.0),
+    "hub_wind_speed_m_s": ("Wind1VelX", "m/s", 1.0),
+    "blade_root_flap_moment_n_m": ("RootMyc{b}", "kN-m", 1e-3),
+    "blade_root_edge_moment_n_m": ("RootMxc{b}", "kN-m", 1e-3),
+}
+
+
+def _check_names(names: str) -> None:
+    if names not in ("windtrain", "openfast"):
+        raise ValueError(f"names must be \"windtrain\" or \"openfast\", not {names!r}")
+
+
+def _openfast_frame(
+    time_s: Array, one: dict[str, Array], per_blade: dict[str, Array], n_blades: int
+) -> pd.DataFrame:
+    """A time-indexed table (index ``Time``) in OpenFAST channel names and units.
+
+    Mapped series get their OpenFAST name and unit (:data:`OPENFAST_CHANNELS`); a scalar pitch
+    becomes ``BldPitch1..n``. ``RotTorq`` (kN-m), ``RotThrust`` (kN) and ``RotPwr`` (kW), the
+    shaft channels pCrunch lists use, are the shaft torque where the run has a drivetrain and
+    otherwise the aerodynamic torque (a rigid shaft at constant speed carries it unchanged); the
+    thrust is the rotor's aerodynamic thrust (no rotor weight in this model). Series without an
+    OpenFAST counterpart keep their windtrain name."""
+    pd = _pd()
+    cols: dict[str, Array] = {}
+    units: dict[str, str] = {"Time": "s"}
+
+    def put(name: str, unit: str, v: Array) -> None:
+        cols[name] = v
+        units[name] = unit
+
+    for k, v in one.items():
+        if k in OPENFAST_CHANNELS:
+            name, unit, f = OPENFAST_CHANNELS[k]
+            if "{b}" in name:  # a collective value, the same for every blade
+                for b in range(n_blades):
+                    put(name.format(b=b + 1), unit, v * f)
+            else:
+                put(name, unit, v * f)
+        else:
+            put(k, _unit_of(k), v)
+    for k, a in per_blade.items():
+        if k in OPENFAST_CHANNELS:
+            name, unit, f = OPENFAST_CHANNELS[k]
+            for b, row in enumerate(a):
+                put(name.format(b=b + 1), unit, row * f)
+        else:
+            for b, row in enumerate(a):
+                put(k.replace("blade_", f"blade{b + 1}_", 1), _unit_of(k), row)
+    if "RotTorq" not in cols and "RtAeroMxh" in cols:
+        put("RotTorq", "kN-m", cols["RtAeroMxh"] * 1e-3)
+    if "RtAeroFxh" in cols:
+        put("RotThrust", "kN", cols["RtAeroFxh"] * 1e-3)
+    if "RotSpeed" in cols:
+        put("RotPwr", "kW", cols["RotTorq"] * cols["RotSpeed"] * (np.pi / 30.0))
+    elif "RtAeroPwr" in cols:
+        put("RotPwr", "kW", cols["RtAeroPwr"] * 1e-3)
+    df = pd.DataFrame(cols, index=pd.Index(time_s, name="Time"))
+    df.attrs["units"] = units
+    return df
+
+
 @dataclass(frozen=True, eq=False, repr=False)
 class AeroSeries(_Summary):
     """Rotor loads in time (the gearbox's input)."""
@@ -179,9 +273,17 @@ class AeroSeries(_Summary):
         """``(time_s, hub_torque_n_m)``, the argument :meth:`GearModel.simulate` takes."""
         return self.time_s, self.hub_torque_n_m
 
-    def to_dataframe(self) -> pd.DataFrame:
+    def to_dataframe(self, names: str = "windtrain") -> pd.DataFrame:
         """Time-indexed table: azimuth (deg), hub and blade torques, thrust, power; units in
-        ``df.attrs["units"]``."""
+        ``df.attrs["units"]``. ``names="openfast"``: OpenFAST channel names and units
+        (``Azimuth`` deg, ``RtAeroMxh`` N-m, ``RotTorq`` kN-m, ``RotThrust`` kN, ``RotPwr`` kW,
+        index ``Time``), so pCrunch channel lists work unchanged."""
+        _check_names(names)
+        if names == "openfast":
+            one = {"azimuth_rad": self.azimuth_rad, "hub_torque_n_m": self.hub_torque_n_m,
+                   "thrust_n": self.thrust_n, "power_w": self.power_w}
+            nb = self.blade_torque_n_m.shape[0]
+            return _openfast_frame(self.time_s, one, {"blade_torque_n_m": self.blade_torque_n_m}, nb)
         pd = _import("pandas", "pandas")
         cols: dict[str, Array] = {
             "azimuth_deg": np.degrees(self.azimuth_rad),
@@ -365,8 +467,13 @@ class RunResult(_Summary):
         return ds
 
     def __repr__(self) -> str:
+        # The scenario in three fields, not its whole repr (a changed turbine printed every
+        # drivetrain field); ``result.scenario`` shows it all.
         sl = ", ".join(f"{k}={v:.4f}" for k, v in self.global_sl().items())
-        return f"RunResult({self.scenario!r}, nt={self.gear.time_s.size}, SL: {sl})"
+        sim = self.scenario["simulation"]
+        head = (f"turbine={self.scenario['turbine.kind']!r}, duration_s={sim['duration_s']:g}, "
+                f"seed={sim['seed']}")
+        return f"RunResult({head}, nt={self.gear.time_s.size}, SL: {sl})"
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -440,20 +547,49 @@ class SweepResult(_Summary):
         return xr.Dataset(data, coords=coords)
 
 
+#: Unit of a name's suffix, longest suffixes first (``_n_m_s_per_rad`` before ``_rad``,
+#: ``_rad_s`` before ``_s``, ``_kg_m3`` before ``_m``).
+_UNIT_SUFFIXES = (
+    ("_n_m_s_per_rad", "N m s/rad"), ("_n_m_per_rad", "N m/rad"), ("_n_s_per_m", "N s/m"),
+    ("_n_per_m", "N/m"), ("_rad_s", "rad/s"), ("_m_s", "m/s"), ("_kg_m3", "kg/m^3"),
+    ("_kg_m2", "kg m^2"), ("_n_m", "N m"), ("_rpm", "rpm"), ("_deg", "deg"), ("_rad", "rad"),
+    ("_hz", "Hz"), ("_kg", "kg"), ("_m2", "m^2"), ("_mib", "MiB"), ("_m", "m"), ("_s", "s"),
+    ("_n", "N"), ("_w", "W"), ("_pct", "%"),
+)
+
+
 def _unit_of(path: str) -> str:
-    """The unit a field name ends in (``_n_per_m`` -> ``N/m``), ``1`` if none."""
-    for suffix, unit in (
-        ("_n_per_m", "N/m"), ("_n_m_per_rad", "N m/rad"), ("_m_s", "m/s"), ("_n_m", "N m"),
-        ("_rpm", "rpm"), ("_deg", "deg"), ("_rad", "rad"), ("_hz", "Hz"), ("_kg", "kg"),
-        ("_m", "m"), ("_s", "s"), ("_n", "N"), ("_w", "W"), ("_pct", "%"),
-    ):
+    """The unit a field name ends in (``_n_per_m`` -> ``N/m``, ``_rad_s`` -> ``rad/s``), ``1``
+    if none."""
+    for suffix, unit in _UNIT_SUFFIXES:
         if path.endswith(suffix):
             return unit
     return "1"
 
 
+def _same(a: Any, b: Any) -> bool:
+    """Whether two result values are equal: arrays by shape and values (NaN equal to NaN, as in
+    an unloaded mesh's SL), containers element by element, floats with NaN == NaN."""
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        a, b = np.asarray(a), np.asarray(b)
+        if a.shape != b.shape:
+            return False
+        if a.dtype.kind in "fc" and b.dtype.kind in "fc":
+            return bool(np.array_equal(a, b, equal_nan=True))
+        return bool(np.array_equal(a, b))
+    if isinstance(a, Mapping) and isinstance(b, Mapping):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, float) and a != a and b != b:
+        return True
+    return bool(a == b)
+
+
 class _DictResult(_Summary):
     """A result held as a dict of numpy arrays and numbers, with attribute and mapping access."""
+
+    _data: dict[str, Any]
 
     def __init__(self, data: dict[str, Any]):
         object.__setattr__(self, "_data", dict(data))
@@ -465,11 +601,14 @@ class _DictResult(_Summary):
     def keys(self) -> list[str]:
         return list(self._data)
 
-    def __getattr__(self, name: str) -> Any:
-        try:
-            return self.__dict__["_data"][name]
-        except KeyError:
-            raise AttributeError(f"{type(self).__name__} has no field {name!r}") from None
+    if not TYPE_CHECKING:
+        # Hidden from type checkers: each subclass annotates its fields, so a misspelt field is a
+        # type error rather than an ``Any``.
+        def __getattr__(self, name: str) -> Any:
+            try:
+                return self.__dict__["_data"][name]
+            except KeyError:
+                raise AttributeError(f"{type(self).__name__} has no field {name!r}") from None
 
     def __getitem__(self, key: str) -> Any:
         if key in self._RENAMED:
@@ -505,6 +644,51 @@ class GearRun(_DictResult):
     ``sl`` -> ``sl_sun_planet`` / ``sl_ring_planet``, ``global`` -> ``global_sl`` (``r["global"]``
     still works: ``global`` cannot be an attribute name).
     """
+
+    time_s: Array
+    """Output sample times, s."""
+    sun_planet_force_n: Array
+    """Sun-planet mesh forces, N, (2, n_planets, nt)."""
+    ring_planet_force_n: Array
+    """Ring-planet mesh forces, N, (2, n_planets, nt)."""
+    sl_sun_planet: Array
+    """Load-sharing coefficients sl_sp (eq. 39), (2, n_planets, nt)."""
+    sl_ring_planet: Array
+    """Load-sharing coefficients sl_rp (eq. 39), (2, n_planets, nt)."""
+    global_sl: dict[str, float]
+    """Eq. 40's global SL by ``sp_left`` .. ``rp_right``."""
+    peak_to_peak: dict[str, float]
+    """Max - min of sl_i over the window, by ``sp_left`` .. ``rp_right``."""
+    load_sharing: dict[str, Any]
+    """The full eq. 40 window statistics by ``sp_left`` .. ``rp_right``."""
+    planet_sharing: dict[str, Any]
+    """Whole-planet sharing, helix split and K_gamma."""
+    displacement: Array
+    """Displacements (dofs, nt), m or rad (``displacement_units``)."""
+    displacement_units: list[str]
+    """Unit of each DOF (m, or rad for ``*_theta``)."""
+    dof_names: list[str]
+    """Name of each DOF."""
+    mesh_names: list[str]
+    """Name of each mesh (``sp_L_planet1`` ...)."""
+    bearing_force_n: Array
+    """Bearing forces (n_bearings, nt), N (ring torsion support: N m)."""
+    bearing_names: list[str]
+    """Name of each bearing."""
+    step_s: float
+    """Integration step used, s."""
+    step_limit_s: float
+    """The RK4 stability limit of the step, s."""
+    step_count: int
+    """Integration steps taken."""
+    window_samples: int
+    """Samples in the load-sharing window."""
+    unloaded_samples: int
+    """Window samples with an unloaded mesh set (SL NaN there)."""
+    final_displacement: Array
+    """State at the end: displacements (dofs,)."""
+    final_velocity: Array
+    """State at the end: velocities (dofs,)."""
 
     _RENAMED = {
         "mesh_force_n": "sun_planet_force_n / ring_planet_force_n",
@@ -594,6 +778,17 @@ class Modes(_DictResult):
     """Natural modes: ``frequency_hz``, ``class``, ``harmonic``, ``multiplicity``, ``purity``
     (n_modes,) and mass-normalised ``shape`` (n_modes, dofs)."""
 
+    frequency_hz: Array
+    """Natural frequencies, Hz, (n_modes,)."""
+    harmonic: npt.NDArray[Any]
+    """Harmonic number of each mode (n_modes,)."""
+    multiplicity: npt.NDArray[Any]
+    """Multiplicity of each mode's frequency (n_modes,)."""
+    purity: Array
+    """How much of the mode lies in its class, - (n_modes,)."""
+    shape: Array
+    """Mass-normalised mode shapes (n_modes, dofs)."""
+
     _HIDDEN = ()
 
     def to_dataframe(self) -> pd.DataFrame:
@@ -625,6 +820,27 @@ class SteadyPoint(_DictResult):
     """A steady operating point: ``tsr``, ``cp``, ``ct``, ``cq``, ``power_w``, ``torque_n_m``,
     ``thrust_n``, ``status``, and the blade elements as columns: ``r_m`` and ``elements`` (a
     dict of arrays, one per element quantity)."""
+
+    tsr: float
+    """Tip-speed ratio Omega R / V, -."""
+    cp: float
+    """Power coefficient, -."""
+    ct: float
+    """Thrust coefficient, -."""
+    cq: float
+    """Torque coefficient Q / (q A R), -."""
+    power_w: float
+    """Aerodynamic power, W."""
+    torque_n_m: float
+    """Rotor (low-speed-shaft) torque, N m."""
+    thrust_n: float
+    """Rotor thrust, N."""
+    status: dict[str, Any]
+    """Element status counts over all blades (and sectors)."""
+    r_m: Array
+    """Element radii, m."""
+    elements: dict[str, Array]
+    """Element solutions of blade 1 at azimuth 0, one array per quantity (n_elements,)."""
 
     _HIDDEN = ("elements",)
 
@@ -659,24 +875,199 @@ class SteadyPoint(_DictResult):
         return xr.Dataset(data, coords={"r_m": ("r_m", self.r_m, {"units": "m"})})
 
 
-def steady_points(turbine: Any, wind_speeds_m_s: npt.ArrayLike, **kwargs: Any) -> pd.DataFrame:
-    """:meth:`Turbine.steady_point` at each wind speed, one row per speed (a power curve at fixed
-    speed and pitch): tsr, cp, ct, cq, power_w, torque_n_m, thrust_n."""
+_STEADY_COLUMNS = ("tsr", "cp", "ct", "cq", "power_w", "torque_n_m", "thrust_n")
+
+
+def steady_points(
+    turbine: Any,
+    wind_speeds_m_s: npt.ArrayLike,
+    *,
+    control: Mapping[str, Any] | None = None,
+    **kwargs: Any,
+) -> pd.DataFrame:
+    """:meth:`Turbine.steady_point` at each wind speed, one row per speed: tsr, cp, ct, cq,
+    power_w, torque_n_m, thrust_n.
+
+    Without ``control``: at the fixed rotor speed and pitch of the turbine (or of ``kwargs``,
+    e.g. ``rotor_speed_rpm=``, ``pitch_deg=``), a fixed-speed power curve.
+
+    With ``control``, the steady schedule of a variable-speed, pitch-to-feather controller (a
+    power curve for FLORIS's ``power_thrust_table``): below rated the optimal tip-speed ratio at
+    fine pitch (rotor speed clipped to ``[min_rotor_speed_rpm, rated_rotor_speed_rpm]``), above
+    rated the rated rotor speed with the pitch that holds rated power. ``control`` is the same
+    dict as ``AeroRunConfig.control`` (``{"mode": "variable-speed", "discon": "nrel5mw"}``, the
+    values then read from the DISCON.IN: ``VS_RtPwr``, ``VS_GenEff``, ``PC_RefSpd``,
+    ``VS_MinOMSpd``, ``VS_TSRopt``, ``PC_FinePit``, ``PC_MaxPit``, ``WE_GearboxRatio``), or
+    these numbers given directly, which override the file's:
+
+    - ``rated_power_w`` (electrical, W; required without ``discon``),
+    - ``generator_efficiency`` (-, 1.0),
+    - ``rated_rotor_speed_rpm`` (rpm, the turbine's rotor speed),
+    - ``min_rotor_speed_rpm`` (rpm, 0),
+    - ``tsr`` (-, the Cp-maximising tip-speed ratio at fine pitch, searched when not given),
+    - ``fine_pitch_deg`` (deg, 0) and ``max_pitch_deg`` (deg, 90).
+
+    The table then also has ``rotor_speed_rpm``, ``pitch_deg``, ``electrical_power_w`` and
+    ``region`` (``"1.5"`` speed at its minimum, ``"2"`` optimal TSR, ``"2.5"`` rated speed below
+    rated power, ``"3"`` rated power by pitch).
+    """
     pd = _pd()
     v = np.atleast_1d(np.asarray(wind_speeds_m_s, dtype=np.float64))
+    if v.ndim != 1:
+        raise ValueError(f"wind_speeds_m_s must be a number or a 1-D array, not shape {v.shape}")
+    if control is not None:
+        return _controlled_points(turbine, v, _schedule(turbine, control, kwargs))
     rows = []
     for x in v:
         p = turbine.steady_point(float(x), **kwargs)
-        rows.append({k: p[k] for k in ("tsr", "cp", "ct", "cq", "power_w", "torque_n_m", "thrust_n")})
+        rows.append({k: p[k] for k in _STEADY_COLUMNS})
     df = pd.DataFrame(rows, index=pd.Index(v, name="wind_speed_m_s"))
     df.attrs["units"] = {c: _unit_of(c) for c in df.columns} | {"wind_speed_m_s": "m/s"}
     return df
+
+
+#: DISCON.IN entries of the steady schedule and how each becomes a schedule value.
+_DISCON_KEYS = ("VS_RtPwr", "VS_GenEff", "PC_RefSpd", "VS_MinOMSpd", "VS_TSRopt", "PC_FinePit",
+                "PC_MaxPit", "WE_GearboxRatio")
+_SCHEDULE_KEYS = ("mode", "discon", "rated_power_w", "generator_efficiency", "rated_rotor_speed_rpm",
+                  "min_rotor_speed_rpm", "tsr", "fine_pitch_deg", "max_pitch_deg")
+
+
+def _schedule(turbine: Any, control: Mapping[str, Any], kwargs: Mapping[str, Any]) -> dict[str, Any]:
+    """The schedule's numbers from ``control`` (and its DISCON.IN), checked and named."""
+    if kwargs:
+        raise TypeError(f"steady_points(control=...) sets speed and pitch itself; "
+                        f"drop {', '.join(sorted(kwargs))}")
+    if not isinstance(control, Mapping):
+        raise TypeError(f"control must be a dict, not {type(control).__name__}")
+    unknown = sorted(set(control) - set(_SCHEDULE_KEYS))
+    if unknown:
+        raise ValueError(f"control: unknown key(s) {', '.join(unknown)}; "
+                         f"known: {', '.join(_SCHEDULE_KEYS)}")
+    mode = control.get("mode", "variable-speed")
+    if mode != "variable-speed":
+        raise ValueError(f"control.mode: the steady schedule is the variable-speed one, not {mode!r}")
+    s: dict[str, Any] = {"generator_efficiency": 1.0, "min_rotor_speed_rpm": 0.0,
+                         "rated_rotor_speed_rpm": float(turbine.rotor_speed_rpm),
+                         "fine_pitch_deg": 0.0, "max_pitch_deg": 90.0, "tsr": None}
+    if control.get("discon") is not None:
+        from windtrain import _windtrain as _native
+
+        d = _native._discon_values(str(control["discon"]), list(_DISCON_KEYS))
+        ratio = d["WE_GearboxRatio"]
+        rpm = 30.0 / np.pi / ratio
+        s.update(rated_power_w=d["VS_RtPwr"], generator_efficiency=d["VS_GenEff"] / 100.0,
+                 rated_rotor_speed_rpm=d["PC_RefSpd"] * rpm, min_rotor_speed_rpm=d["VS_MinOMSpd"] * rpm,
+                 tsr=d["VS_TSRopt"], fine_pitch_deg=np.degrees(d["PC_FinePit"]),
+                 max_pitch_deg=np.degrees(d["PC_MaxPit"]))
+    s.update({k: control[k] for k in _SCHEDULE_KEYS[2:] if control.get(k) is not None})
+    if s.get("rated_power_w") is None:
+        raise ValueError("control.rated_power_w: give the rated electrical power (W) or a discon file")
+    for k in ("rated_power_w", "generator_efficiency", "rated_rotor_speed_rpm"):
+        x = float(s[k])
+        if not (np.isfinite(x) and x > 0):
+            raise ValueError(f"control.{k}: must be a positive finite number, not {s[k]!r}")
+        s[k] = x
+    if not 0.0 <= float(s["min_rotor_speed_rpm"]) <= s["rated_rotor_speed_rpm"]:
+        raise ValueError(f"control.min_rotor_speed_rpm: must be in [0, rated_rotor_speed_rpm = "
+                         f"{s['rated_rotor_speed_rpm']:.4g}], not {s['min_rotor_speed_rpm']!r}")
+    if s["tsr"] is None:
+        s["tsr"] = _optimal_tsr(turbine, float(s["fine_pitch_deg"]))
+    return s
+
+
+def _optimal_tsr(turbine: Any, pitch_deg: float) -> float:
+    """The tip-speed ratio of maximum Cp at ``pitch_deg``: a golden-section search on [2, 16]
+    (Cp(TSR) at fixed pitch is unimodal for a working rotor; BEM without Reynolds effects makes it
+    independent of the wind speed, so 8 m/s stands for any), to 1e-4 in TSR."""
+    def cp(x: float) -> float:
+        return float(turbine.steady_point(8.0, tsr=x, pitch_deg=pitch_deg)["cp"])
+
+    a, b = 2.0, 16.0
+    g = (np.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - g * (b - a), a + g * (b - a)
+    fc, fd = cp(c), cp(d)
+    while b - a > 1e-4:
+        if fc > fd:
+            b, d, fd = d, c, fc
+            c = b - g * (b - a)
+            fc = cp(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + g * (b - a)
+            fd = cp(d)
+    return (a + b) / 2.0
+
+
+def _controlled_points(turbine: Any, v: Array, s: dict[str, Any]) -> pd.DataFrame:
+    pd = _pd()
+    radius = float(turbine.rotor_radius_m)
+    rated_aero_w = s["rated_power_w"] / s["generator_efficiency"]
+    rows = []
+    for x in v:
+        x = float(x)
+        rpm = s["tsr"] * x / radius * 30.0 / np.pi
+        region = "2"
+        if rpm <= s["min_rotor_speed_rpm"]:
+            rpm, region = s["min_rotor_speed_rpm"], "1.5"
+        if rpm >= s["rated_rotor_speed_rpm"]:
+            rpm, region = s["rated_rotor_speed_rpm"], "2.5"
+        pitch = float(s["fine_pitch_deg"])
+        p = turbine.steady_point(x, rotor_speed_rpm=rpm, pitch_deg=pitch)
+        if region == "2.5" and p["power_w"] > rated_aero_w:
+            pitch, p = _pitch_to_rated(turbine, x, rpm, pitch, float(s["max_pitch_deg"]), rated_aero_w)
+            region = "3"
+        row = {k: p[k] for k in _STEADY_COLUMNS}
+        row.update(rotor_speed_rpm=rpm, pitch_deg=pitch,
+                   electrical_power_w=p["power_w"] * s["generator_efficiency"], region=region)
+        rows.append(row)
+    df = pd.DataFrame(rows, index=pd.Index(v, name="wind_speed_m_s"))
+    df.attrs["units"] = {c: _unit_of(c) for c in df.columns if c != "region"} | {"wind_speed_m_s": "m/s"}
+    df.attrs["schedule"] = dict(s)
+    return df
+
+
+def _pitch_to_rated(
+    turbine: Any, v: float, rpm: float, lo: float, hi: float, target_w: float
+) -> tuple[float, Any]:
+    """The pitch in [lo, hi] deg whose aerodynamic power at (v, rpm) is ``target_w``: bisection
+    (power falls as the blade pitches to feather), to 1e-6 deg."""
+    p_hi = turbine.steady_point(v, rotor_speed_rpm=rpm, pitch_deg=hi)
+    if p_hi["power_w"] > target_w:
+        raise ValueError(f"control.max_pitch_deg: at {v} m/s even {hi} deg gives "
+                         f"{p_hi['power_w']:.4g} W, above rated")
+    while hi - lo > 1e-6:
+        mid = 0.5 * (lo + hi)
+        if turbine.steady_point(v, rotor_speed_rpm=rpm, pitch_deg=mid)["power_w"] > target_w:
+            lo = mid
+        else:
+            hi = mid
+    return hi, turbine.steady_point(v, rotor_speed_rpm=rpm, pitch_deg=hi)
 
 
 class PerformanceTable(_DictResult):
     """Cp, Ct, Cq over tip-speed ratio (rows) and pitch (columns): ``tsr``, ``pitch_deg``, ``cp``,
     ``ct``, ``cq`` (n_tsr, n_pitch), ``wind_speed_m_s``, ``turbine``, ``status``, and
     ``rosco_text`` (ROSCO's Cp_Ct_Cq file; left out of the repr)."""
+
+    turbine: str
+    """Turbine name."""
+    wind_speed_m_s: float
+    """Wind speed the table was computed at, m/s."""
+    tsr: Array
+    """Tip-speed ratios (rows), -."""
+    pitch_deg: Array
+    """Collective pitch angles (columns), deg."""
+    cp: Array
+    """Power coefficient (n_tsr, n_pitch)."""
+    ct: Array
+    """Thrust coefficient (n_tsr, n_pitch)."""
+    cq: Array
+    """Torque coefficient (n_tsr, n_pitch)."""
+    status: dict[str, Any]
+    """Element status counts summed over the table."""
+    rosco_text: str
+    """The table as ROSCO's Cp_Ct_Cq text file."""
 
     _HIDDEN = ("rosco_text",)
 
@@ -703,6 +1094,63 @@ class RotorRun(_DictResult):
     ``blade_root_edge_moment_n_m`` (in-plane, positive driving), coned frame as OpenFAST's
     RootMyc / RootMxc; units in the names."""
 
+    time_s: Array
+    """Inflow time of each sample, s."""
+    azimuth_rad: Array
+    """Azimuth of blade 1, rad in [0, 2 pi) (0 = up)."""
+    rotor_speed_rad_s: float
+    """Rotor speed, rad/s (constant in a prescribed run; the initial one in a controlled run)."""
+    rotor_speed_series_rad_s: Array
+    """Rotor speed at each step, rad/s (OpenFAST ``RotSpeed``, in rpm there)."""
+    pitch_rad: Array
+    """Collective pitch at each step, rad (OpenFAST ``BldPitch1``, in deg there)."""
+    rotor_wind_speed_m_s: Array
+    """Rotor-average downwind wind speed, area-weighted over the elements, m/s."""
+    generator_torque_n_m: Array
+    """Generator torque on the high-speed shaft, N m (controlled runs only, else empty)."""
+    electrical_power_w: Array
+    """Electrical power, W (controlled runs only, else empty; OpenFAST ``GenPwr``)."""
+    generator_speed_rad_s: Array
+    """Generator speed on the high-speed shaft, rad/s (controlled runs only, else empty)."""
+    shaft_torque_n_m: Array
+    """Low-speed-shaft torque, N m (controlled runs only, else empty; OpenFAST ``RotTorq``)."""
+    hub_torque_n_m: Array
+    """Aerodynamic torque about the rotor axis, N m (positive driving)."""
+    rotor_thrust_n: Array
+    """Rotor thrust along the rotor axis, N (positive downwind)."""
+    power_w: Array
+    """Aerodynamic power, torque x speed, W."""
+    blade_torque_n_m: Array
+    """Torque of each blade, N m, (n_blades, nt)."""
+    blade_thrust_n: Array
+    """Thrust of each blade, N, (n_blades, nt)."""
+    blade_root_flap_moment_n_m: Array
+    """Out-of-plane aerodynamic root bending moment of each blade, N m, (n_blades, nt)."""
+    blade_root_edge_moment_n_m: Array
+    """In-plane aerodynamic root bending moment of each blade, N m, (n_blades, nt)."""
+    hub_force_y_n: Array
+    """In-plane hub force along the lateral axis, N."""
+    hub_force_z_n: Array
+    """In-plane hub force along the in-plane up axis, N."""
+    hub_moment_y_n_m: Array
+    """Hub moment about the lateral axis (nodding / tilt), N m."""
+    hub_moment_z_n_m: Array
+    """Hub moment about the in-plane up axis (yaw), N m."""
+    hub_wind_speed_m_s: Array
+    """Axial wind speed sampled at the hub centre, m/s."""
+    n_converged: npt.NDArray[Any]
+    """Elements solved in the normal region, per step (all blades)."""
+    n_fallback: npt.NDArray[Any]
+    """Elements solved in a fallback region or without induction, per step."""
+    n_no_valid_phi: npt.NDArray[Any]
+    """Elements with no valid inflow angle, per step."""
+    no_valid_phi_events: list[dict[str, Any]]
+    """The first no-valid-phi elements with time and position."""
+    elements: dict[str, Any] | None
+    """Per-element histories (only with ``record_elements``), else None."""
+    warnings: list[str]
+    """Warnings of the run, each a sentence (also given as ``WindtrainWarning``)."""
+
     def _series(self) -> tuple[dict[str, Array], dict[str, Array]]:
         nt = np.asarray(self.time_s).size
         one, per_blade = {}, {}
@@ -716,10 +1164,17 @@ class RotorRun(_DictResult):
                 per_blade[k] = a
         return one, per_blade
 
-    def to_dataframe(self) -> pd.DataFrame:
-        """Time-indexed table; per-blade series as ``blade1_torque_n_m`` ... ."""
+    def to_dataframe(self, names: str = "windtrain") -> pd.DataFrame:
+        """Time-indexed table; per-blade series as ``blade1_torque_n_m`` ... . With
+        ``names="openfast"``, OpenFAST channel names and units (``RotSpeed`` rpm, ``BldPitch1``
+        deg, ``GenTq`` kN-m, ``GenPwr`` kW, ``RotTorq`` kN-m, ``RootMyc1`` kN-m, ... index
+        ``Time``; :data:`OPENFAST_CHANNELS`), so pCrunch channel lists work unchanged."""
+        _check_names(names)
         pd = _pd()
         one, per_blade = self._series()
+        if names == "openfast":
+            nb = next(iter(per_blade.values())).shape[0] if per_blade else 0
+            return _openfast_frame(self.time_s, one, per_blade, nb)
         cols = dict(one)
         for k, a in per_blade.items():
             for b, row in enumerate(a):
@@ -754,6 +1209,37 @@ def sl4(sl: Any) -> list[float]:
 class StiffnessGrid(_DictResult):
     """Figs. 12-15: global SL over (K_x, K_p). ``x_n_per_m``, ``y_n_per_m`` and ``sl_rp_left`` ...
     as (n_y, n_x) arrays (``[y][x]``); ``to_xarray`` labels the dims by the parameters."""
+
+    x_parameter: str
+    """Dotted path of the x-axis stiffness."""
+    y_parameter: str
+    """Dotted path of the y-axis stiffness."""
+    x_n_per_m: Array
+    """x-axis stiffness values, N/m."""
+    y_n_per_m: Array
+    """y-axis stiffness values, N/m."""
+    sl_rp_left: Array
+    """Global SL (eq. 40), ring-planet left, (n_y, n_x)."""
+    sl_rp_right: Array
+    """Global SL, ring-planet right, (n_y, n_x)."""
+    sl_sp_left: Array
+    """Global SL, sun-planet left, (n_y, n_x)."""
+    sl_sp_right: Array
+    """Global SL, sun-planet right, (n_y, n_x)."""
+    k_gamma: Array
+    """Whole-planet K_gamma, (n_y, n_x)."""
+    whole_planet_sl_rp: Array
+    """Whole-planet SL of the ring-planet meshes, (n_y, n_x)."""
+    whole_planet_sl_sp: Array
+    """Whole-planet SL of the sun-planet meshes, (n_y, n_x)."""
+    failed: list[str]
+    """Messages of the failed cases."""
+    failed_count: int
+    """Number of failed cases."""
+    case_duration_s: float
+    """Simulated time per case, s."""
+    case_transient_s: float
+    """Transient left out per case, s."""
 
     _HIDDEN = ("failed",)
 
@@ -799,6 +1285,15 @@ class OneFactorTable(_DictResult):
     """Tables 3-4: ``parameter``, ``effects`` and ``rows`` (each ``value``, ``sl`` = the four
     global SL in the order of :data:`SL4`, ``peak_to_peak``, ``mean_hub_torque_n_m``, ``error``)."""
 
+    parameter: str
+    """The varied parameter (dotted path)."""
+    effects: str
+    """The wind effects on in these runs."""
+    rows: list[dict[str, Any]]
+    """One row per value."""
+    failed_count: int
+    """Number of failed rows."""
+
     def to_dataframe(self) -> pd.DataFrame:
         """One row per value, columns ``sl_rp_left`` ... (labelled), NaN where a case failed."""
         df = _rows_frame(self.rows, "value", ("mean_hub_torque_n_m",))
@@ -815,6 +1310,15 @@ class WindBins(_DictResult):
     """SL from cut-in to cut-out: ``k_gamma`` and ``rows`` (``speed_m_s``, ``sl`` as in
     :data:`SL4`, ``mean_hub_torque_n_m``, ``above_k_gamma``, ``error``)."""
 
+    k_gamma: float
+    """The standard's K_gamma for this planet count."""
+    control_mode: str
+    """The rotor's control mode in these runs."""
+    rows: list[dict[str, Any]]
+    """One row per wind speed."""
+    failed_count: int
+    """Number of failed rows."""
+
     def to_dataframe(self) -> pd.DataFrame:
         """One row per wind speed, the four SL labelled."""
         df = _rows_frame(self.rows, "speed_m_s", ("mean_hub_torque_n_m", "above_k_gamma"))
@@ -828,6 +1332,33 @@ class WindBins(_DictResult):
 
 class SeedSpread(_DictResult):
     """Global SL over seeds: ``seeds`` and ``sl_rp_left`` ... per seed, ``spread``, ``k_gamma``."""
+
+    seeds: list[int]
+    """The seeds run."""
+    sl_rp_left: Array
+    """Global SL per seed, ring-planet left."""
+    sl_rp_right: Array
+    """Global SL per seed, ring-planet right."""
+    sl_sp_left: Array
+    """Global SL per seed, sun-planet left."""
+    sl_sp_right: Array
+    """Global SL per seed, sun-planet right."""
+    k_gamma_per_seed: Array
+    """Whole-planet K_gamma per seed."""
+    whole_per_seed: list[dict[str, Any] | None]
+    """Whole-planet sharing per seed (None where it failed)."""
+    tensile_output_samples: list[int | None]
+    """Output samples with a tensile (unloaded) mesh per seed."""
+    spread: dict[str, Any]
+    """Spread of each global SL over the seeds, by mesh and side."""
+    k_gamma: float
+    """The standard's K_gamma for this planet count."""
+    seeds_above_k_gamma: int
+    """Seeds whose K_gamma exceeds the standard's."""
+    seeds_half_sl_above_k_gamma: int
+    """Seeds whose helix-half SL exceeds the standard's K_gamma."""
+    failed: list[str]
+    """Messages of the failed seeds."""
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per seed, the four SL labelled."""
@@ -844,6 +1375,9 @@ class SeedSpread(_DictResult):
 class Contribution(_DictResult):
     """Eq. 41 for ``signals`` (sl_rp1_L, ...), each with ``paper`` and ``robust`` rates in time and
     their means; ``to_dataframe()`` is the tidy table (signal, definition, effect) -> mean %."""
+
+    signals: list[dict[str, Any]]
+    """One entry per signal: ``signal``, ``paper`` and ``robust`` rates, ``integrated_pct``."""
 
     def to_dataframe(self) -> pd.DataFrame:
         """Tidy table: one row per (signal, definition, effect), column ``mean_pct``; the
@@ -879,6 +1413,19 @@ class OpenFastOutput(_DictResult):
     ``names`` and ``units`` of the channels (file units, e.g. ``kN-m``), ``time_s`` (nt,) and
     ``data`` (n_channels, nt)."""
 
+    path: str
+    """The file read."""
+    description: str
+    """The file's description line."""
+    names: list[str]
+    """Channel names (without ``Time``)."""
+    units: list[str]
+    """Channel units as the file gives them (e.g. ``kN-m``)."""
+    time_s: Array
+    """Sample times, s."""
+    data: Array
+    """Channel samples (n_channels, nt), in the file's units."""
+
     _HIDDEN = ("description",)
 
     def channel(self, name: str) -> Array:
@@ -894,7 +1441,9 @@ class OpenFastOutput(_DictResult):
         and ``GearModel.simulate(out.aero_series().torque(), ...)``."""
         from windtrain import _windtrain as _native
 
-        return AeroSeries._from_native(_native.openfast_aero(self.path))
+        # From the data in hand, not by re-reading ``path`` (gone, relative after a chdir, or
+        # not on this Dask worker).
+        return AeroSeries._from_native(_native.openfast_aero_data(self._data))
 
     def to_dataframe(self) -> pd.DataFrame:
         """Time-indexed table like openfast-io's ``toDataFrame``, units in ``df.attrs``."""
