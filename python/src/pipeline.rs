@@ -378,7 +378,10 @@ fn _gear_channels(n_planets: usize) -> Vec<(String, &'static str)> {
 /// path), as `{name: value}` in the file's units: what `steady_points(control=...)` reads.
 /// Errors name the file, the entry and its line, as for a controlled run.
 #[pyfunction]
-fn _discon_values(spec: &str, names: Vec<String>) -> PyResult<std::collections::BTreeMap<String, f64>> {
+fn _discon_values(
+    spec: &str,
+    names: Vec<String>,
+) -> PyResult<std::collections::BTreeMap<String, f64>> {
     use windtrain::aero::discon::Discon;
     let d = if spec == "nrel5mw" {
         Discon::nrel5mw()

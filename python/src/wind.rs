@@ -60,7 +60,10 @@ fn check_zero_mean(data: &[f32], mean_speed_m_s: f64) -> PyResult<()> {
         return Ok(());
     }
     for (c, name) in ["u", "v", "w"].iter().enumerate() {
-        let sum: f64 = data[c * per..(c + 1) * per].iter().map(|&x| f64::from(x)).sum();
+        let sum: f64 = data[c * per..(c + 1) * per]
+            .iter()
+            .map(|&x| f64::from(x))
+            .sum();
         let mean = sum / per as f64;
         if mean.abs() > 0.5 * mean_speed_m_s {
             return Err(config_error(
