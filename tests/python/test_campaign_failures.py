@@ -32,7 +32,7 @@ class _Bar:
 
     made: list[_Bar] = []
 
-    def __init__(self, desc: str = "", total: int = 0) -> None:
+    def __init__(self, desc: str = "", total: int = 0, unit: str = "it") -> None:
         self.desc, self.total, self.n = desc, total, 0
         self.postfixes: list[str] = []
         _Bar.made.append(self)
