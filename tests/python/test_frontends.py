@@ -75,7 +75,7 @@ def test_error_classes_and_warnings():
     # The gear model's mesh-stiffness check reaches Python as a warning, each message once.
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
-        windtrain.GearModel()
+        windtrain.GearModel({"sun_planet_mesh_n_per_m": 9e10})
     msgs = [str(x.message) for x in w if issubclass(x.category, windtrain.WindtrainWarning)]
     assert msgs and len(msgs) == len(set(msgs))
     assert all("ISO 6336" in m for m in msgs)

@@ -745,15 +745,20 @@ impl MeshStiffnesses {
         }
     }
 
-    /// A warning per mesh whose stiffness is far (outside 0.5..2) from the face-width value.
+    /// A warning per mesh whose stiffness is far (outside 0.5..2) from the face-width value,
+    /// except for the paper's own Table 2 stiffness with the documented default geometry (7.7-8.3
+    /// times ISO, docs/model.md deviation 20): that is a documented fact of the paper, not a
+    /// mistake in the user's values, so a default run of either front end does not warn of it.
     fn warnings(&self, c: &GearboxConfig) -> Vec<String> {
+        let paper = MeshStiffnesses::new(&GearboxConfig::default());
         let mut warnings = Vec::new();
-        for (name, k, kiso) in [
-            ("sun_planet_mesh_n_per_m", self.k_sp, self.k_iso_sp),
-            ("ring_planet_mesh_n_per_m", self.k_rp, self.k_iso_rp),
+        for (name, k, kiso, paper_k, paper_kiso) in [
+            ("sun_planet_mesh_n_per_m", self.k_sp, self.k_iso_sp, paper.k_sp, paper.k_iso_sp),
+            ("ring_planet_mesh_n_per_m", self.k_rp, self.k_iso_rp, paper.k_rp, paper.k_iso_rp),
         ] {
             let r = k / kiso;
-            if !(0.5..=2.0).contains(&r) {
+            let papers_own = k == paper_k && kiso == paper_kiso;
+            if !(0.5..=2.0).contains(&r) && !papers_own {
                 let b_implied = r * c.helix_face_width_m;
                 warnings.push(format!(
                     "{name} = {k:.3e} N/m is {r:.2} times the ISO 6336-1 method B value {kiso:.3e} N/m for helix_face_width_m = {} m; it implies a face width of {b_implied:.3} m per helix",
@@ -1236,7 +1241,15 @@ mod tests {
 
     #[test]
     fn paper_stiffness_triggers_face_width_warning() {
-        let m = GearModel::new(&GearboxConfig::default()).unwrap();
+        // The paper's own Table 2 stiffness with the default geometry is documented (deviation
+        // 20), not warned of; the same stiffness with another face width is the user's choice.
+        let paper = GearModel::new(&GearboxConfig::default()).unwrap();
+        assert!(paper.warnings.is_empty(), "{:?}", paper.warnings);
+        let m = GearModel::new(&GearboxConfig {
+            helix_face_width_m: 0.0900001,
+            ..Default::default()
+        })
+        .unwrap();
         assert_eq!(m.warnings.len(), 2, "{:?}", m.warnings);
         // reference/gear.md: 2.53e10 N/m implies about 1.39 m of total face width, 0.7 m a helix.
         assert!(
