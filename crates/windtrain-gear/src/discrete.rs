@@ -46,12 +46,15 @@ use windtrain_core::{ConfigError, Progress};
 
 use crate::GearError;
 use crate::config::{GearSimConfig, MeshStiffnessVariation};
-use crate::loadsharing::{LoadSharingAccumulator, sl_sample};
-use crate::model::{GearModel, harmonic_table};
-use crate::simulate::{
-    Integration, MAX_OUTPUT_SAMPLES, MAX_RK4_STEPS, Recorder, Sample, TorqueCursor, TorqueSeries,
-    close_window, initial_state, remove_rigid, series_mean,
-};
+use crate::excitation::harmonic_table;
+use crate::loadsharing::{LoadSharingAccumulator, close_window, sl_sample};
+use crate::model::GearModel;
+use crate::recorder::{Recorder, Sample};
+use crate::run::{Integration, MAX_OUTPUT_SAMPLES, MAX_RK4_STEPS};
+use crate::statics::{remove_rigid, start_state};
+use crate::torque::{TorqueCursor, TorqueSeries, series_mean};
+
+pub use crate::torque::typical_interval_s;
 
 /// Steps per period of the highest transmission-error harmonic at most (40: a sampled sinusoid's
 /// maximum is then within 1 - cos(pi / 40) = 0.3 % of its amplitude, which is a small fraction
@@ -134,7 +137,7 @@ impl ExactDiscretisation {
             }
         }
         // Tooth-thickness offsets: d_j = v_j . q - e_j + Delta_j, a constant force -k_j Delta_j v_j.
-        for (mesh, &dj) in model.meshes.iter().zip(&model.errors.thickness_m) {
+        for (mesh, &dj) in model.meshes.iter().zip(&model.excitation.thickness_m) {
             let sp = &mesh.spring;
             for j in 0..sp.len {
                 f0[sp.idx[j]] -= sp.k * dj * sp.coef[j];
@@ -192,7 +195,7 @@ impl ExactDiscretisation {
         let gc: Vec<f64> = (0..n2).map(|i| gamma(i, n2 + 1, 1)).collect();
 
         let mut harmonics = Vec::new();
-        for (wl, amps) in sinusoids(model) {
+        for (wl, amps) in model.excitation.sinusoids() {
             // F^ = sum_j v_j (k_j + i wl c_j) e^_j with e^ = A - i B.
             let mut f = DVector::<Complex<f64>>::zeros(n);
             for (mesh, &(a, b)) in model.meshes.iter().zip(&amps) {
@@ -282,55 +285,6 @@ impl ExactDiscretisation {
     }
 }
 
-/// Every sinusoidal mesh excitation as (frequency in rad/s, (A_j, B_j) per half mesh in m), with
-/// e_j(t) = A_j cos(w t) + B_j sin(w t) entering as d_j = v_j . q - e_j: the transmission-error
-/// harmonics l w_mesh (eqs. 21-22), then the run-out of the sun, planets and ring at their
-/// carrier-frame speeds (module `errors`). All-zero entries are left out.
-fn sinusoids(model: &GearModel) -> Vec<(f64, Vec<(f64, f64)>)> {
-    let nm = model.meshes.len();
-    let mut out = Vec::new();
-    for l in 0..model.harmonics() {
-        let amps: Vec<(f64, f64)> = model
-            .meshes
-            .iter()
-            .map(|m| m.te.get(l).copied().unwrap_or((0.0, 0.0)))
-            .collect();
-        if amps.iter().any(|&(a, b)| a != 0.0 || b != 0.0) {
-            out.push(((l + 1) as f64 * model.mesh_frequency_rad_s, amps));
-        }
-    }
-    let ex = &model.errors;
-    if ex.runout {
-        for (kf, &w) in ex.freq_rad_s.iter().enumerate() {
-            let mut amps = vec![(0.0, 0.0); nm];
-            for (j, terms) in ex.terms.iter().enumerate() {
-                for &(k, a, b) in terms {
-                    if k == kf {
-                        amps[j].0 += a;
-                        amps[j].1 += b;
-                    }
-                }
-            }
-            if w != 0.0 && amps.iter().any(|&(a, b)| a != 0.0 || b != 0.0) {
-                out.push((w, amps));
-            }
-        }
-    }
-    out
-}
-
-/// The typical interval of a torque series in s: the median of its sample intervals (infinite
-/// for a single sample). One very short interval (a near-duplicate time) does not set it.
-pub fn typical_interval_s(torque: &TorqueSeries) -> f64 {
-    let mut d: Vec<f64> = torque.time_s.windows(2).map(|w| w[1] - w[0]).collect();
-    if d.is_empty() {
-        return f64::INFINITY;
-    }
-    let mid = d.len() / 2;
-    let (_, m, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
-    *m
-}
-
 /// What sets the exact step (the smallest of the module's limits), for messages.
 fn step_cause(dt_out: f64, user: Option<f64>, harmonic: f64, dt_tq: f64) -> String {
     let target = dt_out
@@ -362,7 +316,9 @@ pub fn exact_step(
         target = target.min(h);
     }
     // The fastest sinusoidal excitation (the highest non-zero transmission-error harmonic).
-    let w_max = sinusoids(model)
+    let w_max = model
+        .excitation
+        .sinusoids()
         .iter()
         .map(|(w, _)| w.abs())
         .fold(0.0, f64::max);
@@ -434,16 +390,8 @@ pub(crate) fn integrate_exact<R: Recorder>(
     let sys = ExactDiscretisation::new(model, h, t_gen)?;
     progress.add_total(n_out as u64);
 
-    let mut cursor = TorqueCursor { s: torque, i: 0 };
-    let (mut q, mut v) = initial_state(model, cursor.at(0.0), initial)?;
-    let rmr: f64 = model
-        .rigid_mode
-        .iter()
-        .zip(&model.mass)
-        .map(|(r, m)| r * r * m)
-        .sum();
-    remove_rigid(&model.rigid_mode, &model.mass, &mut q, rmr);
-    remove_rigid(&model.rigid_mode, &model.mass, &mut v, rmr);
+    let mut cursor = TorqueCursor::new(torque);
+    let (q, v, rmr) = start_state(model, cursor.at(0.0), initial)?;
     let mut x = vec![0.0; n2];
     x[..n].copy_from_slice(&q);
     x[n..].copy_from_slice(&v);
@@ -454,7 +402,7 @@ pub(crate) fn integrate_exact<R: Recorder>(
     let mut cs = vec![(0.0, 0.0); model.harmonics()];
     let mut force = vec![0.0; nm];
     let mut slbuf = vec![0.0; nm];
-    let ex = &model.errors;
+    let ex = &model.excitation;
     let mesh_forces = |t: f64, x: &[f64], cs: &mut [(f64, f64)], out: &mut [f64]| {
         harmonic_table(model.mesh_frequency_rad_s, t, cs);
         let ce = if ex.runout {
@@ -465,12 +413,7 @@ pub(crate) fn integrate_exact<R: Recorder>(
         let (q, v) = x.split_at(n);
         for (jm, mesh) in model.meshes.iter().enumerate() {
             let s = &mesh.spring;
-            let (mut e, mut de) = model.te(jm, cs);
-            if ex.runout {
-                let (u, du) = ex.runout_at(jm, &ce);
-                e += u;
-                de += du;
-            }
+            let (e, de) = ex.error_at(jm, cs, &ce);
             let d = s.project(q) - e + ex.thickness_m[jm];
             out[jm] = s.k * d + s.c * (s.project(v) - de);
         }
@@ -549,7 +492,12 @@ pub(crate) fn integrate_exact<R: Recorder>(
         torque_sum += cursor.at(t_end);
         torque_n += 1;
     }
-    let (load_sharing, mean_torque) = close_window(model, &ls, torque_sum, torque_n);
+    let (load_sharing, mean_torque) = close_window(
+        model.config.nominal_carrier_torque_n_m(),
+        &ls,
+        torque_sum,
+        torque_n,
+    );
     Ok(Integration {
         load_sharing,
         window_mean_torque_n_m: mean_torque,

@@ -32,7 +32,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Layout, MeshKind, Side};
+use crate::layout::{Layout, MeshKind, Side};
 
 /// One value per mesh type and helix side (sun-planet / ring-planet, left / right).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -605,6 +605,28 @@ impl LoadSharingAccumulator {
             },
         ))
     }
+}
+
+/// Below this fraction of the nominal carrier torque a load-sharing window is refused: eq. 39
+/// divides by the total mesh force, and there the ratio measures the excitation, not sharing.
+pub const MIN_LOAD_FRACTION: f64 = 1e-3;
+
+/// The load sharing of a closed window and its mean carrier torque, N m: the statistics only
+/// when the mean torque `torque_sum / torque_n` exceeds [`MIN_LOAD_FRACTION`] of the nominal
+/// carrier torque `nominal` in N m (shared by the RK4 and the exact integrators).
+pub(crate) fn close_window(
+    nominal: f64,
+    ls: &LoadSharingAccumulator,
+    torque_sum: f64,
+    torque_n: usize,
+) -> (Option<(GlobalLoadSharing, PlanetSharing)>, f64) {
+    let mean_torque = torque_sum / torque_n.max(1) as f64;
+    let load_sharing = if mean_torque > MIN_LOAD_FRACTION * nominal {
+        ls.finish()
+    } else {
+        None
+    };
+    (load_sharing, mean_torque)
 }
 
 #[cfg(test)]

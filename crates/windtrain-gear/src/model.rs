@@ -10,185 +10,19 @@
 //! the ring mesh of the same half has the opposite sign (the planet's two axial mesh forces cancel).
 //! Gyroscopic and centripetal terms are neglected unless `gyroscopic` is set (then `Gyro`:
 //! Lin and Parker's G and K_Omega on every translational DOF, rigid-body rotation projected
-//! out). Error sources (pin offsets, run-out, tooth thickness): module `errors`. The optional
+//! out). The mesh excitation (transmission errors of eqs. 21-22, pin offsets, run-out, tooth
+//! thickness): module `excitation`, which the model holds by value. The optional
 //! herringbone tie adds in-plane L/R springs; the contact-line stiffness: module `contact_line`.
 
 use nalgebra::DMatrix;
-use serde::Serialize;
 
 use crate::GearError;
 use crate::config::{BoundaryCondition, GearboxConfig, MeshStiffnessModel, MeshStiffnessVariation};
 use crate::contact_line::ContactLine;
-use crate::errors::{ErrorExcitation, ErrorSources};
+use crate::excitation::{ErrorSources, Excitation, te_phase, transmission_errors};
 use crate::geometry::Geometry;
 use crate::iso6336::{IsoPair, IsoStiffness, iso6336_b};
-
-/// Which mesh of a planet.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum MeshKind {
-    /// Sun-planet (external) mesh.
-    SunPlanet,
-    /// Ring-planet (internal) mesh.
-    RingPlanet,
-}
-
-/// Which helical half of a herringbone member.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Side {
-    /// Left half (helix hand +1 on the sun mesh).
-    Left,
-    /// Right half (helix hand -1 on the sun mesh).
-    Right,
-}
-
-impl Side {
-    /// Both sides, left first.
-    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
-    fn index(self) -> usize {
-        match self {
-            Side::Left => 0,
-            Side::Right => 1,
-        }
-    }
-    /// Short label, `L` or `R`.
-    pub fn label(self) -> &'static str {
-        match self {
-            Side::Left => "L",
-            Side::Right => "R",
-        }
-    }
-}
-
-impl MeshKind {
-    /// Both mesh kinds, sun-planet first.
-    pub const BOTH: [MeshKind; 2] = [MeshKind::SunPlanet, MeshKind::RingPlanet];
-    fn index(self) -> usize {
-        match self {
-            MeshKind::SunPlanet => 0,
-            MeshKind::RingPlanet => 1,
-        }
-    }
-    fn label(self) -> &'static str {
-        match self {
-            MeshKind::SunPlanet => "sp",
-            MeshKind::RingPlanet => "rp",
-        }
-    }
-}
-
-/// Index of the DOFs of each member in the state vector.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub struct Layout {
-    /// Number of planets N.
-    pub planets: usize,
-    /// Boundary condition (b): rotor and generator DOFs after the carrier.
-    pub drivetrain: bool,
-}
-
-/// A central member with L/R halves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Central {
-    /// The sun.
-    Sun,
-    /// The ring.
-    Ring,
-}
-
-impl Layout {
-    /// Offset of the axial (z) DOF from a member half's first DOF (m).
-    pub const AXIAL: usize = 2;
-    /// Offset of the torsional (theta) DOF from a member half's first DOF (rad).
-    pub const TORSIONAL: usize = 3;
-
-    /// First DOF (x) of a half of a central member.
-    pub fn central(&self, member: Central, side: Side) -> usize {
-        match member {
-            Central::Sun => self.sun(side),
-            Central::Ring => self.ring(side),
-        }
-    }
-    /// First DOF (x) of a sun half; x, y, z, theta follow.
-    pub fn sun(&self, side: Side) -> usize {
-        4 * side.index()
-    }
-    /// First DOF (xi) of planet `n`'s half; xi, eta, z, theta follow.
-    pub fn planet(&self, n: usize, side: Side) -> usize {
-        8 + 8 * n + 4 * side.index()
-    }
-    /// First DOF (x) of a ring half.
-    pub fn ring(&self, side: Side) -> usize {
-        8 + 8 * self.planets + 4 * side.index()
-    }
-    /// First DOF (x) of the carrier; x, y, z, theta follow.
-    pub fn carrier(&self) -> usize {
-        8 + 8 * self.planets + 8
-    }
-    /// Rotor rotation DOF (boundary condition (b) only).
-    pub fn rotor(&self) -> usize {
-        8 * self.planets + 20
-    }
-    /// Generator rotation DOF (boundary condition (b) only).
-    pub fn generator(&self) -> usize {
-        8 * self.planets + 21
-    }
-    /// Total DOFs 8N + 20 (+ 2 with the drivetrain).
-    pub fn dofs(&self) -> usize {
-        8 * self.planets + if self.drivetrain { 22 } else { 20 }
-    }
-    /// Index of a (mesh, side, planet) in the mesh lists: ((mesh * 2) + side) * N + planet.
-    pub fn mesh_index(&self, mesh: MeshKind, side: Side, planet: usize) -> usize {
-        (mesh.index() * 2 + side.index()) * self.planets + planet
-    }
-    /// Number of half meshes 4N.
-    pub fn meshes(&self) -> usize {
-        4 * self.planets
-    }
-    /// Name of each DOF, e.g. `sun_L_x`, `planet2_R_eta`, `carrier_theta`.
-    pub fn dof_names(&self) -> Vec<String> {
-        let mut v = Vec::with_capacity(self.dofs());
-        for s in Side::BOTH {
-            for c in ["x", "y", "z", "theta"] {
-                v.push(format!("sun_{}_{c}", s.label()));
-            }
-        }
-        for n in 0..self.planets {
-            for s in Side::BOTH {
-                for c in ["xi", "eta", "z", "theta"] {
-                    v.push(format!("planet{}_{}_{c}", n + 1, s.label()));
-                }
-            }
-        }
-        for s in Side::BOTH {
-            for c in ["x", "y", "z", "theta"] {
-                v.push(format!("ring_{}_{c}", s.label()));
-            }
-        }
-        for c in ["x", "y", "z", "theta"] {
-            v.push(format!("carrier_{c}"));
-        }
-        if self.drivetrain {
-            v.push("rotor_theta".into());
-            v.push("generator_theta".into());
-        }
-        v
-    }
-    /// Name of each half mesh, e.g. `sp_L_planet1`, in mesh-index order.
-    pub fn mesh_names(&self) -> Vec<String> {
-        let mut v = vec![String::new(); self.meshes()];
-        for m in MeshKind::BOTH {
-            for s in Side::BOTH {
-                for n in 0..self.planets {
-                    v[self.mesh_index(m, s, n)] =
-                        format!("{}_{}_planet{}", m.label(), s.label(), n + 1);
-                }
-            }
-        }
-        v
-    }
-}
+pub use crate::layout::{Central, Layout, MeshKind, Side};
 
 /// A linear spring (and dashpot) along a sparse vector of up to 8 DOFs.
 #[derive(Debug, Clone, PartialEq)]
@@ -236,8 +70,8 @@ impl Spring {
     }
 }
 
-/// A half mesh: a spring with a transmission-error excitation e(t) = sum_l A_l cos(l w t) +
-/// B_l sin(l w t).
+/// A half mesh: a spring with its stiffness-wave data (its transmission error e(t) = sum_l A_l
+/// cos(l w t) + B_l sin(l w t) is in [`Excitation::te`], same index).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Mesh {
     pub spring: Spring,
@@ -247,8 +81,6 @@ pub(crate) struct Mesh {
     pub contact_ratio: f64,
     /// Contact-line stiffness variation (helical), if chosen.
     pub contact_line: Option<ContactLine>,
-    /// (A_l, B_l) per harmonic l = 1, 2, ... in m.
-    pub te: Vec<(f64, f64)>,
 }
 
 /// The assembled gear model: geometry, masses, springs, meshes and the rigid-body mode.
@@ -284,8 +116,8 @@ pub struct GearModel {
     pub(crate) rigid_mode: Vec<f64>,
     /// Error sources in effect (explicit fields and the grade preset).
     pub(crate) error_sources: ErrorSources,
-    /// Their mesh excitation (run-out terms, thickness offsets).
-    pub(crate) errors: ErrorExcitation,
+    /// The mesh excitation: transmission errors (eqs. 21-22), run-out terms, thickness offsets.
+    pub(crate) excitation: Excitation,
     /// Carrier-frame gyroscopic and centripetal terms, if on.
     pub(crate) gyro: Option<Gyro>,
 }
@@ -414,7 +246,8 @@ impl GearModel {
         let bearing = planet_bearings(c, &lay, &g, &psi, &error_sources, &mass, &mut springs);
         let meshes = meshes(c, &lay, &g, &psi, &stiff);
         let rigid_mode = rigid_mode(&lay, &g);
-        let errors = error_excitation(c, &lay, &error_sources, &meshes);
+        let mesh_frequency_rad_s = 2.0 * std::f64::consts::PI * c.mesh_frequency_hz();
+        let excitation = excitation(c, &lay, &psi, &error_sources, &meshes, mesh_frequency_rad_s);
         let gyro = c.gyroscopic.then(|| Gyro::new(c, &lay, &mass, &rigid_mode));
         Ok(GearModel {
             config: c.clone(),
@@ -425,7 +258,7 @@ impl GearModel {
             ring_planet_mesh_n_per_m: stiff.k_rp,
             iso_sun_planet: stiff.iso_sp,
             iso_ring_planet: stiff.iso_rp,
-            mesh_frequency_rad_s: 2.0 * std::f64::consts::PI * c.mesh_frequency_hz(),
+            mesh_frequency_rad_s,
             warnings,
             mass,
             diag_k,
@@ -435,7 +268,7 @@ impl GearModel {
             meshes,
             rigid_mode,
             error_sources,
-            errors,
+            excitation,
             gyro,
         })
     }
@@ -544,7 +377,7 @@ impl GearModel {
         side: Side,
         planet: usize,
     ) -> &[(f64, f64)] {
-        &self.meshes[self.layout.mesh_index(mesh, side, planet)].te
+        &self.excitation.te[self.layout.mesh_index(mesh, side, planet)]
     }
 
     /// Stiffness and damping of one half mesh (N/m, N s/m).
@@ -597,21 +430,6 @@ impl GearModel {
             out[lay.sun(Side::Left) + 3] -= 0.5 * t_out;
             out[lay.sun(Side::Right) + 3] -= 0.5 * t_out;
         }
-    }
-
-    /// Transmission error of mesh `j` and its time derivative at time `t`, from precomputed
-    /// cos(l w t), sin(l w t).
-    #[inline]
-    pub(crate) fn te(&self, j: usize, cs: &[(f64, f64)]) -> (f64, f64) {
-        let w = self.mesh_frequency_rad_s;
-        let mut e = 0.0;
-        let mut de = 0.0;
-        for (l, (&(a, b), &(co, si))) in self.meshes[j].te.iter().zip(cs.iter()).enumerate() {
-            let lw = (l + 1) as f64 * w;
-            e += a * co + b * si;
-            de += lw * (-a * si + b * co);
-        }
-        (e, de)
     }
 
     /// Stiffness factor k(t) / k_mean of mesh `j` at `cycles` mesh periods since t = 0:
@@ -686,7 +504,47 @@ impl GearModel {
 
     /// Highest harmonic order in any transmission error.
     pub(crate) fn harmonics(&self) -> usize {
-        self.meshes.iter().map(|m| m.te.len()).max().unwrap_or(0)
+        self.excitation.harmonics()
+    }
+}
+
+impl GearModel {
+    /// The error sources in effect (explicit fields and the grade preset).
+    pub fn error_sources(&self) -> &ErrorSources {
+        &self.error_sources
+    }
+
+    /// Mesh excitation u_j(t) in m and its rate u_j'(t) in m/s of every half mesh (mesh-index
+    /// order): transmission error (eqs. 21-22) minus the run-out and tooth-thickness terms, so
+    /// that the mesh deflection is d_j = v_j . q - u_j(t). `with_te = false` leaves the
+    /// transmission error out (the static solution's error-only excitation).
+    pub fn mesh_excitation(&self, t: f64, with_te: bool, u: &mut [f64], du: &mut [f64]) {
+        self.excitation.at(t, with_te, u, du);
+    }
+
+    /// Generalised force of the excitations at time t (N, N m; DOF order):
+    /// sum_j v_j (k_j u_j + c_j u_j') over the half meshes (mean stiffness) plus
+    /// sum_s v_s k_s s0_s over the springs with an offset s0 (bearing pin offsets). The linear
+    /// model is then M q'' + C q' + K q = F_load(t) + this.
+    pub fn excitation_force(&self, t: f64, out: &mut [f64]) {
+        let nm = self.meshes.len();
+        let (mut u, mut du) = (vec![0.0; nm], vec![0.0; nm]);
+        self.mesh_excitation(t, true, &mut u, &mut du);
+        out.iter_mut().for_each(|x| *x = 0.0);
+        for (m, (&e, &de)) in self.meshes.iter().zip(u.iter().zip(&du)) {
+            let s = &m.spring;
+            let f = s.k * e + s.c * de;
+            for j in 0..s.len {
+                out[s.idx[j]] += f * s.coef[j];
+            }
+        }
+        for s in &self.springs {
+            if s.offset != 0.0 {
+                for j in 0..s.len {
+                    out[s.idx[j]] += s.k * s.offset * s.coef[j];
+                }
+            }
+        }
     }
 }
 
@@ -921,7 +779,7 @@ fn planet_bearings(
     let (ic, rc) = (lay.carrier(), g.carrier_radius_m);
     let mut bearing = Vec::with_capacity(6 * lay.planets);
     for (p, &ps) in psi.iter().enumerate() {
-        // Pin offsets: the pin errors and the carrier eccentricity (module `errors`).
+        // Pin offsets: the pin errors and the carrier eccentricity (module `excitation`).
         let (err_r, err) = errors.bearing_offsets(p, ps);
         for s in Side::BOTH {
             let ip = lay.planet(p, s);
@@ -952,37 +810,8 @@ fn planet_bearings(
     bearing
 }
 
-/// Phase of harmonic `l` of one half mesh's transmission error (eq. 21 with eq. 22's f(q) = l
-/// gamma on the right half): phi_sp - l Z_s psi + l gamma (sun-planet) and phi_rp + l theta_rs +
-/// l Z_r psi + l gamma (ring-planet). With `l = 1` and `phase0 = 0` it is the mesh's position in
-/// its tooth-mesh cycle (the stiffness wave's offset).
-fn te_phase(kind: MeshKind, c: &GearboxConfig, l: f64, phase0: f64, psi: f64, stag: f64) -> f64 {
-    match kind {
-        MeshKind::SunPlanet => phase0 - l * c.sun_teeth as f64 * psi + l * stag,
-        MeshKind::RingPlanet => {
-            phase0 + l * c.te_sun_ring_phase_rad + l * c.ring_teeth as f64 * psi + l * stag
-        }
-    }
-}
-
-/// Eqs. 21-22: the transmission-error coefficients (A_l, B_l) = (a cos phi_l, -a sin phi_l) of one
-/// half mesh, e(t) = sum_l A_l cos(l w t) + B_l sin(l w t).
-fn transmission_errors(c: &GearboxConfig, kind: MeshKind, psi: f64, stag: f64) -> Vec<(f64, f64)> {
-    let (amps, phase0) = match kind {
-        MeshKind::SunPlanet => (&c.te_sun_planet_m, c.te_sun_planet_phase_rad),
-        MeshKind::RingPlanet => (&c.te_ring_planet_m, c.te_ring_planet_phase_rad),
-    };
-    amps.iter()
-        .enumerate()
-        .map(|(l, &a)| {
-            let ph = te_phase(kind, c, (l + 1) as f64, phase0, psi, stag);
-            (a * ph.cos(), -a * ph.sin())
-        })
-        .collect()
-}
-
 /// The half meshes in mesh-index order: mesh vectors (eqs. 3-5), half stiffness, damping
-/// (eq. 20), transmission errors (eqs. 21-22) and the stiffness-wave data.
+/// (eq. 20) and the stiffness-wave data (the transmission errors: `excitation`).
 fn meshes(
     c: &GearboxConfig,
     lay: &Layout,
@@ -1025,7 +854,6 @@ fn meshes(
             cycle_offset: 0.0,
             contact_ratio: 0.0,
             contact_line: None,
-            te: Vec::new()
         };
         lay.meshes()
     ];
@@ -1087,7 +915,6 @@ fn meshes(
                     .rem_euclid(1.0),
                 contact_ratio: eps_sp,
                 contact_line: cl_sp,
-                te: transmission_errors(c, MeshKind::SunPlanet, ps, stag),
             };
             // eqs. 3, 5: ring-planet mesh vector, tangent to the ring base circle at psi - alpha
             // (open tangent of an internal mesh), the opposite helix sign.
@@ -1112,27 +939,37 @@ fn meshes(
                     .rem_euclid(1.0),
                 contact_ratio: eps_rp,
                 contact_line: cl_rp,
-                te: transmission_errors(c, MeshKind::RingPlanet, ps, stag),
             };
         }
     }
     meshes
 }
 
-/// The error sources' mesh excitation from the assembled meshes (their in-plane entries).
-fn error_excitation(
+/// The mesh excitation: the transmission errors of eqs. 21-22 per half mesh (planet angles
+/// `psi`, stagger on the right half) and the error sources' terms from the assembled meshes
+/// (their in-plane entries).
+fn excitation(
     c: &GearboxConfig,
     lay: &Layout,
+    psi: &[f64],
     src: &ErrorSources,
     meshes: &[Mesh],
-) -> ErrorExcitation {
+    w_mesh: f64,
+) -> Excitation {
     let mut xy = vec![[0.0; 4]; meshes.len()];
     let mut planet = vec![0; meshes.len()];
     let mut ring = vec![false; meshes.len()];
+    let mut te = vec![Vec::new(); meshes.len()];
     for m in MeshKind::BOTH {
         for s in Side::BOTH {
-            for p in 0..lay.planets {
+            let stag = if s == Side::Left {
+                0.0
+            } else {
+                c.te_stagger_rad
+            };
+            for (p, &ps) in psi.iter().enumerate() {
                 let j = lay.mesh_index(m, s, p);
+                te[j] = transmission_errors(c, m, ps, stag);
                 let sp = &meshes[j].spring;
                 // Entries 0, 1: central x, y; 4, 5: planet xi, eta (see `meshes`).
                 xy[j] = [sp.coef[0], sp.coef[1], sp.coef[4], sp.coef[5]];
@@ -1141,7 +978,7 @@ fn error_excitation(
             }
         }
     }
-    ErrorExcitation::new(c, src, &xy, &planet, &ring)
+    Excitation::new(c, (w_mesh, te), src, &xy, &planet, &ring)
 }
 
 /// Rigid-body rotation (ring held): carrier 1 rad, sun i rad, planets roll (zero deflection in
@@ -1167,22 +1004,6 @@ fn rigid_mode(lay: &Layout, g: &Geometry) -> Vec<f64> {
         }
     }
     rigid
-}
-
-/// cos(l w t), sin(l w t) for l = 1..=n by the angle-addition recurrence.
-#[inline]
-pub(crate) fn harmonic_table(w: f64, t: f64, out: &mut [(f64, f64)]) {
-    if out.is_empty() {
-        return;
-    }
-    let (s1, c1) = (w * t).sin_cos();
-    let (mut c, mut s) = (c1, s1);
-    for o in out.iter_mut() {
-        *o = (c, s);
-        let cn = c * c1 - s * s1;
-        s = s * c1 + c * s1;
-        c = cn;
-    }
 }
 
 #[cfg(test)]

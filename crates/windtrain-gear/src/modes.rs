@@ -18,7 +18,8 @@ use nalgebra::{DMatrix, DVector, SymmetricEigen};
 use serde::Serialize;
 
 use crate::GearError;
-use crate::model::{GearModel, Side};
+use crate::layout::Side;
+use crate::model::GearModel;
 
 /// Mode class by planet-phase pattern.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -6,13 +6,18 @@
 //! Static mesh forces k (v.q - e) and the static load-sharing coefficients follow (eq. 39, one
 //! sample of the accumulator of `loadsharing`). The solution assumes every mesh in contact: a
 //! tensile mesh force is an error naming the mesh, and so is a torque that does not drive.
+//!
+//! Both integrators start from here: `start_state` gives the initial state (the static
+//! equilibrium at t = 0, at rest, unless one is given) with the rigid-body component removed,
+//! and `remove_rigid` keeps it out during the march.
 
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::GearError;
+use crate::layout::{MeshKind, Side};
 use crate::loadsharing::{LoadSharingAccumulator, PerMeshSide, PlanetSharing};
-use crate::model::{GearModel, MeshKind, Side};
+use crate::model::GearModel;
 
 /// Static equilibrium under a constant carrier torque.
 #[derive(Debug, Clone, Serialize)]
@@ -168,4 +173,67 @@ pub fn dense_solve(a: DMatrix<f64>, b: &[f64]) -> Option<Vec<f64>> {
     a.lu()
         .solve(&DVector::from_column_slice(b))
         .map(|x| x.as_slice().to_vec())
+}
+
+/// The initial state: given, or the static equilibrium at t = 0 at rest.
+pub(crate) fn initial_state(
+    model: &GearModel,
+    torque0: f64,
+    initial: Option<(&[f64], &[f64])>,
+) -> Result<(Vec<f64>, Vec<f64>), GearError> {
+    let n = model.dofs();
+    match initial {
+        Some((q0, v0)) => {
+            if q0.len() != n || v0.len() != n {
+                return Err(GearError::Numerical(format!(
+                    "initial state must have {n} entries"
+                )));
+            }
+            Ok((q0.to_vec(), v0.to_vec()))
+        }
+        None => {
+            let nm = model.meshes.len();
+            let (mut u0, mut du0) = (vec![0.0; nm], vec![0.0; nm]);
+            model.mesh_excitation(0.0, true, &mut u0, &mut du0);
+            Ok((model.solve_static(torque0, &u0)?, vec![0.0; n]))
+        }
+    }
+}
+
+/// x -= r (r^T M x) / (r^T M r): remove the rigid-body component.
+pub(crate) fn remove_rigid(r: &[f64], m: &[f64], x: &mut [f64], rmr: f64) {
+    let a: f64 = r
+        .iter()
+        .zip(m)
+        .zip(x.iter())
+        .map(|((r, m), x)| r * m * x)
+        .sum::<f64>()
+        / rmr;
+    for (xi, ri) in x.iter_mut().zip(r) {
+        *xi -= a * ri;
+    }
+}
+
+/// r^T M r of the model's rigid-body mode r (the divisor of [`remove_rigid`]).
+pub(crate) fn rigid_norm(model: &GearModel) -> f64 {
+    model
+        .rigid_mode
+        .iter()
+        .zip(&model.mass)
+        .map(|(r, m)| r * r * m)
+        .sum()
+}
+
+/// The state both integrators start from, ([`initial_state`] with the rigid-body component
+/// removed from q and q') and r^T M r for the later removals.
+pub(crate) fn start_state(
+    model: &GearModel,
+    torque0: f64,
+    initial: Option<(&[f64], &[f64])>,
+) -> Result<(Vec<f64>, Vec<f64>, f64), GearError> {
+    let (mut q, mut v) = initial_state(model, torque0, initial)?;
+    let rmr = rigid_norm(model);
+    remove_rigid(&model.rigid_mode, &model.mass, &mut q, rmr);
+    remove_rigid(&model.rigid_mode, &model.mass, &mut v, rmr);
+    Ok((q, v, rmr))
 }

@@ -1,4 +1,11 @@
-//! Gear error sources (not in the paper; all off by default): carrier pinhole position errors
+//! The mesh excitation of paper eqs. 21-22 and the gear error sources, in one home.
+//!
+//! Transmission errors (eqs. 21-22): each half mesh j carries e_j(t) = sum_l A_l cos(l w t) +
+//! B_l sin(l w t), w the mesh frequency, with the harmonic phases of eq. 21 (planet position
+//! psi_n times the sun or ring tooth count, the sun-ring phase) and eq. 22's stagger gamma on the
+//! right helix (`transmission_errors`, `te_phase`).
+//!
+//! Error sources (not in the paper; all off by default): carrier pinhole position errors
 //! (tangential and radial), eccentricity / run-out of the sun, each planet, the ring and the
 //! carrier, tooth-thickness errors per planet and mesh, and the ISO 1328-1 grade preset
 //! (`tolerance_grade`) that gives them default amplitudes. Equations, frames and signs:
@@ -15,17 +22,17 @@
 //! - a tooth-thickness error Delta advances the working flanks along the line of action: the
 //!   mesh deflection gains Delta.
 //!
-//! With the mesh excitation u_j(t) (transmission error, eqs. 21-22, minus the run-out and
-//! thickness terms) the half-mesh deflection is d_j = v_j . q - u_j(t) and the force
-//! k_j d_j + c_j d_j'. [`GearModel::mesh_excitation`] gives u_j and u_j' at any t, and
-//! [`GearModel::excitation_force`] the generalised force they and the bearing offsets apply, so an
-//! integrator other than the RK4 driver can reuse them.
+//! With the mesh excitation u_j(t) (transmission error minus the run-out and thickness terms)
+//! the half-mesh deflection is d_j = v_j . q - u_j(t) and the force k_j d_j + c_j d_j'.
+//! `Excitation` holds every term per half mesh (the model holds it by value) and evaluates
+//! them at any t: every integrator and the static solution read the excitation from here
+//! (`GearModel::mesh_excitation` and `GearModel::excitation_force` are its public face).
 
 use serde::Serialize;
 
 use crate::config::GearboxConfig;
 use crate::geometry::Geometry;
-use crate::model::{GearModel, harmonic_table};
+use crate::layout::MeshKind;
 
 /// ISO 1328-1 default amplitudes of one accuracy grade for a gearbox (docs/model.md).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -176,14 +183,19 @@ impl ErrorSources {
     }
 }
 
-/// Index of the run-out frequencies in [`ErrorExcitation::freq_rad_s`].
+/// Index of the run-out frequencies in [`Excitation::freq_rad_s`].
 pub(crate) const SUN: usize = 0;
 pub(crate) const PLANET: usize = 1;
 pub(crate) const RING: usize = 2;
 
-/// The mesh excitation of the error sources, precomputed per half mesh.
+/// The mesh excitation of one model, precomputed per half mesh (mesh-index order): the
+/// transmission-error coefficients of eqs. 21-22 and the terms of the error sources.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct ErrorExcitation {
+pub(crate) struct Excitation {
+    /// Mesh frequency w in rad/s (the transmission errors' fundamental).
+    pub mesh_frequency_rad_s: f64,
+    /// Per half mesh: transmission-error coefficients (A_l, B_l), l = 1, 2, ..., in m.
+    pub te: Vec<Vec<(f64, f64)>>,
     /// Some member eccentricity is non-zero (else the run-out terms are skipped).
     pub runout: bool,
     /// Carrier-frame rotation speed of the sun, planets and ring, rad/s.
@@ -195,12 +207,14 @@ pub(crate) struct ErrorExcitation {
     pub thickness_m: Vec<f64>,
 }
 
-impl ErrorExcitation {
-    /// Build from the sources and the assembled meshes: `mesh_xy[j]` holds the in-plane
+impl Excitation {
+    /// Build from the transmission errors `te` (per half mesh, mesh frequency `w_mesh` in
+    /// rad/s), the sources and the assembled meshes: `mesh_xy[j]` holds the in-plane
     /// mesh-vector entries (central x, y; planet xi, eta), `planet[j]` the planet index and
     /// `ring[j]` whether it is a ring-planet mesh.
     pub(crate) fn new(
         c: &GearboxConfig,
+        (w_mesh, te): (f64, Vec<Vec<(f64, f64)>>),
         src: &ErrorSources,
         mesh_xy: &[[f64; 4]],
         planet: &[usize],
@@ -235,11 +249,66 @@ impl ErrorExcitation {
                 src.thickness_sp_m[planet[j]]
             });
         }
-        ErrorExcitation {
+        Excitation {
+            mesh_frequency_rad_s: w_mesh,
+            te,
             runout: src.has_runout(),
             freq_rad_s,
             terms,
             thickness_m,
+        }
+    }
+
+    /// Highest harmonic order in any transmission error.
+    pub(crate) fn harmonics(&self) -> usize {
+        self.te.iter().map(|t| t.len()).max().unwrap_or(0)
+    }
+
+    /// Transmission error of mesh `j` (m) and its time derivative (m/s) at the instant of `cs`,
+    /// the cos(l w t), sin(l w t) of [`harmonic_table`].
+    #[inline]
+    pub(crate) fn te(&self, j: usize, cs: &[(f64, f64)]) -> (f64, f64) {
+        let w = self.mesh_frequency_rad_s;
+        let mut e = 0.0;
+        let mut de = 0.0;
+        for (l, (&(a, b), &(co, si))) in self.te[j].iter().zip(cs.iter()).enumerate() {
+            let lw = (l + 1) as f64 * w;
+            e += a * co + b * si;
+            de += lw * (-a * si + b * co);
+        }
+        (e, de)
+    }
+
+    /// Transmission error plus run-out of mesh `j` and its rate (m, m/s) at the instant of `cs`
+    /// ([`harmonic_table`]) and `ce` ([`Self::table`]; unused without run-out): the e_j the
+    /// mesh deflection v_j . q - e_j + Delta_j subtracts, without the thickness term.
+    #[inline]
+    pub(crate) fn error_at(&self, j: usize, cs: &[(f64, f64)], ce: &[(f64, f64); 3]) -> (f64, f64) {
+        let (mut e, mut de) = self.te(j, cs);
+        if self.runout {
+            let (u, du) = self.runout_at(j, ce);
+            e += u;
+            de += du;
+        }
+        (e, de)
+    }
+
+    /// Mesh excitation u_j(t) in m and its rate u_j'(t) in m/s of every half mesh: transmission
+    /// error minus the run-out and tooth-thickness terms (d_j = v_j . q - u_j(t)); `with_te =
+    /// false` leaves the transmission error out (the static solution's error-only excitation).
+    pub(crate) fn at(&self, t: f64, with_te: bool, u: &mut [f64], du: &mut [f64]) {
+        let mut cs = vec![(0.0, 0.0); self.harmonics()];
+        harmonic_table(self.mesh_frequency_rad_s, t, &mut cs);
+        let ce = self.table(t);
+        for j in 0..self.te.len() {
+            let (mut e, mut de) = if with_te { self.te(j, &cs) } else { (0.0, 0.0) };
+            if self.runout {
+                let (a, b) = self.runout_at(j, &ce);
+                e += a;
+                de += b;
+            }
+            u[j] = e - self.thickness_m[j];
+            du[j] = de;
         }
     }
 
@@ -276,57 +345,107 @@ impl ErrorExcitation {
             .map(|(t, d)| t.iter().map(|(_, a, b)| a.abs() + b.abs()).sum::<f64>() + d.abs())
             .fold(0.0, f64::max)
     }
-}
 
-impl GearModel {
-    /// The error sources in effect (explicit fields and the grade preset).
-    pub fn error_sources(&self) -> &ErrorSources {
-        &self.error_sources
+    /// The largest sum of |A_l| + |B_l| of the transmission error over the meshes, m
+    /// (divergence scale).
+    pub(crate) fn te_scale_m(&self) -> f64 {
+        self.te
+            .iter()
+            .map(|t| t.iter().map(|(a, b)| a.abs() + b.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
     }
 
-    /// Mesh excitation u_j(t) in m and its rate u_j'(t) in m/s of every half mesh (mesh-index
-    /// order): transmission error (eqs. 21-22) minus the run-out and tooth-thickness terms, so
-    /// that the mesh deflection is d_j = v_j . q - u_j(t). `with_te = false` leaves the
-    /// transmission error out (the static solution's error-only excitation).
-    pub fn mesh_excitation(&self, t: f64, with_te: bool, u: &mut [f64], du: &mut [f64]) {
-        let mut cs = vec![(0.0, 0.0); self.harmonics()];
-        harmonic_table(self.mesh_frequency_rad_s, t, &mut cs);
-        let ce = self.errors.table(t);
-        for j in 0..self.meshes.len() {
-            let (mut e, mut de) = if with_te { self.te(j, &cs) } else { (0.0, 0.0) };
-            if self.errors.runout {
-                let (a, b) = self.errors.runout_at(j, &ce);
-                e += a;
-                de += b;
-            }
-            u[j] = e - self.errors.thickness_m[j];
-            du[j] = de;
-        }
-    }
-
-    /// Generalised force of the excitations at time t (N, N m; DOF order):
-    /// sum_j v_j (k_j u_j + c_j u_j') over the half meshes (mean stiffness) plus
-    /// sum_s v_s k_s s0_s over the springs with an offset s0 (bearing pin offsets). The linear
-    /// model is then M q'' + C q' + K q = F_load(t) + this.
-    pub fn excitation_force(&self, t: f64, out: &mut [f64]) {
-        let nm = self.meshes.len();
-        let (mut u, mut du) = (vec![0.0; nm], vec![0.0; nm]);
-        self.mesh_excitation(t, true, &mut u, &mut du);
-        out.iter_mut().for_each(|x| *x = 0.0);
-        for (m, (&e, &de)) in self.meshes.iter().zip(u.iter().zip(&du)) {
-            let s = &m.spring;
-            let f = s.k * e + s.c * de;
-            for j in 0..s.len {
-                out[s.idx[j]] += f * s.coef[j];
+    /// Every sinusoidal mesh excitation as (frequency in rad/s, (A_j, B_j) per half mesh in m),
+    /// with e_j(t) = A_j cos(w t) + B_j sin(w t) entering as d_j = v_j . q - e_j: the
+    /// transmission-error harmonics l w_mesh (eqs. 21-22), then the run-out of the sun, planets
+    /// and ring at their carrier-frame speeds. All-zero entries are left out.
+    pub(crate) fn sinusoids(&self) -> Vec<(f64, Vec<(f64, f64)>)> {
+        let nm = self.te.len();
+        let mut out = Vec::new();
+        for l in 0..self.harmonics() {
+            let amps: Vec<(f64, f64)> = self
+                .te
+                .iter()
+                .map(|te| te.get(l).copied().unwrap_or((0.0, 0.0)))
+                .collect();
+            if amps.iter().any(|&(a, b)| a != 0.0 || b != 0.0) {
+                out.push(((l + 1) as f64 * self.mesh_frequency_rad_s, amps));
             }
         }
-        for s in &self.springs {
-            if s.offset != 0.0 {
-                for j in 0..s.len {
-                    out[s.idx[j]] += s.k * s.offset * s.coef[j];
+        if self.runout {
+            for (kf, &w) in self.freq_rad_s.iter().enumerate() {
+                let mut amps = vec![(0.0, 0.0); nm];
+                for (j, terms) in self.terms.iter().enumerate() {
+                    for &(k, a, b) in terms {
+                        if k == kf {
+                            amps[j].0 += a;
+                            amps[j].1 += b;
+                        }
+                    }
+                }
+                if w != 0.0 && amps.iter().any(|&(a, b)| a != 0.0 || b != 0.0) {
+                    out.push((w, amps));
                 }
             }
         }
+        out
+    }
+}
+
+/// Phase of harmonic `l` of one half mesh's transmission error (eq. 21 with eq. 22's f(q) = l
+/// gamma on the right half): phi_sp - l Z_s psi + l gamma (sun-planet) and phi_rp + l theta_rs +
+/// l Z_r psi + l gamma (ring-planet). With `l = 1` and `phase0 = 0` it is the mesh's position in
+/// its tooth-mesh cycle (the stiffness wave's offset).
+pub(crate) fn te_phase(
+    kind: MeshKind,
+    c: &GearboxConfig,
+    l: f64,
+    phase0: f64,
+    psi: f64,
+    stag: f64,
+) -> f64 {
+    match kind {
+        MeshKind::SunPlanet => phase0 - l * c.sun_teeth as f64 * psi + l * stag,
+        MeshKind::RingPlanet => {
+            phase0 + l * c.te_sun_ring_phase_rad + l * c.ring_teeth as f64 * psi + l * stag
+        }
+    }
+}
+
+/// Eqs. 21-22: the transmission-error coefficients (A_l, B_l) = (a cos phi_l, -a sin phi_l) of one
+/// half mesh, e(t) = sum_l A_l cos(l w t) + B_l sin(l w t).
+pub(crate) fn transmission_errors(
+    c: &GearboxConfig,
+    kind: MeshKind,
+    psi: f64,
+    stag: f64,
+) -> Vec<(f64, f64)> {
+    let (amps, phase0) = match kind {
+        MeshKind::SunPlanet => (&c.te_sun_planet_m, c.te_sun_planet_phase_rad),
+        MeshKind::RingPlanet => (&c.te_ring_planet_m, c.te_ring_planet_phase_rad),
+    };
+    amps.iter()
+        .enumerate()
+        .map(|(l, &a)| {
+            let ph = te_phase(kind, c, (l + 1) as f64, phase0, psi, stag);
+            (a * ph.cos(), -a * ph.sin())
+        })
+        .collect()
+}
+
+/// cos(l w t), sin(l w t) for l = 1..=n by the angle-addition recurrence.
+#[inline]
+pub(crate) fn harmonic_table(w: f64, t: f64, out: &mut [(f64, f64)]) {
+    if out.is_empty() {
+        return;
+    }
+    let (s1, c1) = (w * t).sin_cos();
+    let (mut c, mut s) = (c1, s1);
+    for o in out.iter_mut() {
+        *o = (c, s);
+        let cn = c * c1 - s * s1;
+        s = s * c1 + c * s1;
+        c = cn;
     }
 }
 

@@ -1,0 +1,142 @@
+//! The carrier input torque T(t) of paper eq. 17's load vector as a time series: the input
+//! both integrators share ([`TorqueSeries`], linear between samples and held beyond the ends),
+//! its moving-cursor interpolation, its time mean (the drivetrain's generator reference) and its
+//! typical sample interval (which bounds the exact integrator's step).
+
+use serde::Serialize;
+
+use crate::GearError;
+
+/// Carrier input torque as a time series (linear interpolation, held constant beyond the ends).
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct TorqueSeries {
+    /// Sample times in s, strictly increasing.
+    pub time_s: Vec<f64>,
+    /// Carrier input torque in N m at each time.
+    pub torque_n_m: Vec<f64>,
+}
+
+impl TorqueSeries {
+    /// A constant torque in N m.
+    pub fn constant(torque_n_m: f64) -> Self {
+        TorqueSeries {
+            time_s: vec![0.0],
+            torque_n_m: vec![torque_n_m],
+        }
+    }
+
+    /// Check lengths, finiteness and ordering.
+    pub fn check(&self) -> Result<(), GearError> {
+        if self.time_s.is_empty() || self.time_s.len() != self.torque_n_m.len() {
+            return Err(GearError::Torque(format!(
+                "need equal, non-zero numbers of times and torques (got {} and {})",
+                self.time_s.len(),
+                self.torque_n_m.len()
+            )));
+        }
+        for (i, (t, q)) in self.time_s.iter().zip(&self.torque_n_m).enumerate() {
+            if !t.is_finite() || !q.is_finite() {
+                return Err(GearError::Torque(format!(
+                    "sample {i} is not finite (t = {t} s, torque = {q} N m)"
+                )));
+            }
+            if i > 0 && *t <= self.time_s[i - 1] {
+                return Err(GearError::Torque(format!(
+                    "times must increase strictly: time_s[{i}] = {t} <= time_s[{}] = {}",
+                    i - 1,
+                    self.time_s[i - 1]
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Linear interpolation of a torque series with a moving cursor (times visited in increasing order).
+pub(crate) struct TorqueCursor<'a> {
+    /// The series.
+    series: &'a TorqueSeries,
+    /// Index of the sample at or before the last time asked for.
+    index: usize,
+}
+
+impl<'a> TorqueCursor<'a> {
+    /// A cursor at the start of `series`.
+    pub(crate) fn new(series: &'a TorqueSeries) -> Self {
+        TorqueCursor { series, index: 0 }
+    }
+
+    /// The torque at t in N m (linear interpolation, held beyond the ends).
+    pub(crate) fn at(&mut self, t: f64) -> f64 {
+        let ts = &self.series.time_s;
+        let v = &self.series.torque_n_m;
+        let n = ts.len();
+        if n == 1 || t <= ts[0] {
+            return v[0];
+        }
+        if t >= ts[n - 1] {
+            return v[n - 1];
+        }
+        while self.index + 1 < n && ts[self.index + 1] < t {
+            self.index += 1;
+        }
+        while self.index > 0 && ts[self.index] > t {
+            self.index -= 1;
+        }
+        let (t0, t1) = (ts[self.index], ts[self.index + 1]);
+        v[self.index] + (v[self.index + 1] - v[self.index]) * (t - t0) / (t1 - t0)
+    }
+}
+
+/// Time average of the series over its span (the single value for a constant).
+pub(crate) fn series_mean(s: &TorqueSeries) -> f64 {
+    let n = s.time_s.len();
+    if n == 1 {
+        return s.torque_n_m[0];
+    }
+    let mut acc = 0.0;
+    for i in 1..n {
+        acc += 0.5 * (s.torque_n_m[i] + s.torque_n_m[i - 1]) * (s.time_s[i] - s.time_s[i - 1]);
+    }
+    acc / (s.time_s[n - 1] - s.time_s[0])
+}
+
+/// The typical interval of a torque series in s: the median of its sample intervals (infinite
+/// for a single sample). One very short interval (a near-duplicate time) does not set it.
+pub fn typical_interval_s(torque: &TorqueSeries) -> f64 {
+    let mut d: Vec<f64> = torque.time_s.windows(2).map(|w| w[1] - w[0]).collect();
+    if d.is_empty() {
+        return f64::INFINITY;
+    }
+    let mid = d.len() / 2;
+    let (_, m, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    *m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn torque_series_rejects_nan_and_disorder() {
+        let s = TorqueSeries {
+            time_s: vec![0.0, 1.0],
+            torque_n_m: vec![1.0, f64::NAN],
+        };
+        assert!(s.check().unwrap_err().to_string().contains("sample 1"));
+        let s = TorqueSeries {
+            time_s: vec![0.0, 0.0],
+            torque_n_m: vec![1.0, 1.0],
+        };
+        assert!(s.check().is_err());
+        let s = TorqueSeries {
+            time_s: vec![0.0, 1.0, 2.0],
+            torque_n_m: vec![0.0, 10.0, 30.0],
+        };
+        let mut i = TorqueCursor::new(&s);
+        assert_eq!(i.at(0.5), 5.0);
+        assert_eq!(i.at(1.5), 20.0);
+        assert_eq!(i.at(3.0), 30.0);
+        assert_eq!(i.at(0.25), 2.5);
+    }
+}
