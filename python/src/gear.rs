@@ -126,7 +126,8 @@ impl PyGearModel {
     }
 
     /// Natural modes: a dict with `frequency_hz` (n_modes,), `class` (list of str), `harmonic`,
-    /// `multiplicity`, `purity` (n_modes,) and mass-normalised `shape` (n_modes, dofs).
+    /// `multiplicity`, `purity`, `damping_ratio` (n_modes,; NaN for the rigid-body mode) and
+    /// mass-normalised `shape` (n_modes, dofs).
     fn modes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let m = &self.inner;
         let modes = py.detach(|| m.modes()).py_err()?;
@@ -141,6 +142,7 @@ impl PyGearModel {
                 "harmonic",
                 "multiplicity",
                 "purity",
+                "damping_ratio",
                 "shape",
             ] {
                 let col: Vec<serde_json::Value> = items

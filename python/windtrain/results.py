@@ -591,15 +591,17 @@ class GearRun(_DictResult):
 
 
 class Modes(_DictResult):
-    """Natural modes: ``frequency_hz``, ``class``, ``harmonic``, ``multiplicity``, ``purity``
-    (n_modes,) and mass-normalised ``shape`` (n_modes, dofs)."""
+    """Natural modes: ``frequency_hz``, ``class``, ``harmonic``, ``multiplicity``, ``purity``,
+    ``damping_ratio`` (n_modes,; NaN for the rigid-body mode) and mass-normalised ``shape``
+    (n_modes, dofs)."""
 
     _HIDDEN = ()
 
     def to_dataframe(self) -> pd.DataFrame:
         """One row per mode (without the shapes)."""
         pd = _pd()
-        cols = {k: self._data[k] for k in ("frequency_hz", "class", "harmonic", "multiplicity", "purity")}
+        keys = ("frequency_hz", "class", "harmonic", "multiplicity", "purity", "damping_ratio")
+        cols = {k: self._data[k] for k in keys}
         df = pd.DataFrame(cols, index=pd.RangeIndex(len(cols["frequency_hz"]), name="mode"))
         df.attrs["units"] = {"frequency_hz": "Hz"}
         return df

@@ -290,6 +290,10 @@ fn run_modes(a: ModesArgs) -> CliResult {
                 "multiplicity": m.multiplicity,
                 "purity": m.purity,
             });
+            // Absent for the rigid-body mode (no oscillation; the JSON holds no null).
+            if let Some(z) = m.damping_ratio {
+                v["damping_ratio"] = serde_json::json!(z);
+            }
             if let Some(f) = gyro.as_ref().and_then(|g| g.at_rated[i]) {
                 v["gyroscopic_frequency_hz"] = serde_json::json!(f);
             }
@@ -341,12 +345,13 @@ fn run_modes(a: ModesArgs) -> CliResult {
     );
     let _ = writeln!(
         text,
-        "{:>5} {:>12} {:>14} {:>3} {:>4}{}",
+        "{:>5} {:>12} {:>14} {:>3} {:>4} {:>9}{}",
         "mode",
         "freq_hz",
         "class",
         "k",
         "mult",
+        "zeta",
         if gyro.is_some() { "      gyro_hz" } else { "" }
     );
     for (i, m) in modes.iter().enumerate() {
@@ -357,11 +362,12 @@ fn run_modes(a: ModesArgs) -> CliResult {
         };
         let _ = writeln!(
             text,
-            "{i:>5} {:>12.3} {:>14} {:>3} {:>4}{g}",
+            "{i:>5} {:>12.3} {:>14} {:>3} {:>4} {:>9}{g}",
             m.frequency_hz,
             class_name(m.class),
             m.harmonic,
-            m.multiplicity
+            m.multiplicity,
+            m.damping_ratio.map_or("-".into(), |z| format!("{z:.4}"))
         );
     }
     a.common.report(&summary, text.trim_end())

@@ -12,7 +12,7 @@
 //! - [`contact_line`]: helical mesh stiffness from the contact-line length.
 //! - [`model`]: mesh vectors and assembly of M, C, K ([`GearModel`], eqs. 3-17, 20).
 //! - [`statics`]: K q = F with the rigid-body mode removed; static load sharing.
-//! - [`modes`]: natural frequencies and planet-phase classification.
+//! - [`modes`]: natural frequencies, planet-phase classification and modal damping ratios.
 //! - [`loadsharing`]: the one home of eqs. 39-40 (sl_i, the global SL and its window statistics),
 //!   the whole-planet sharing and K_gamma.
 //! - Integration (eq. 17 with the excitation of eqs. 21-22), one job per module: [`run`] (run

@@ -13,8 +13,16 @@
 //! mode is the dimension of its class within the eigenspace (1, 2 or N-3 in theory), not a count
 //! of numerically equal values. With unequal spacing the same projectors (by planet order) give
 //! the dominant class and its purity; the multiplicity is then the size of the numerical cluster.
+//!
+//! Modal damping: the eigenvalues lambda of the damped first-order system [[0, I], [-M^-1 K,
+//! -M^-1 (C + G)]] (eq. 17's M, C, K, with the gyroscopic G and centripetal K when `gyroscopic`
+//! is on), each matched to the undamped mode whose shape its eigenvector resembles most (the
+//! modal assurance criterion in mass-weighted coordinates, a conjugate pair as one). The two
+//! eigenvalues l1, l2 of a mode are the roots of s^2 + 2 zeta w s + w^2, so zeta = -Re(l1 + l2)
+//! / (2 sqrt|l1 l2|): -Re(lambda) / |lambda| for an oscillating pair, above 1 for an over-damped
+//! mode (two real roots).
 
-use nalgebra::{DMatrix, DVector, SymmetricEigen};
+use nalgebra::{Complex, DMatrix, DVector, Schur, SymmetricEigen};
 use serde::Serialize;
 
 use crate::GearError;
@@ -48,6 +56,10 @@ pub struct Mode {
     pub multiplicity: usize,
     /// Fraction of the mode's kinetic energy in its class (1 for exact cyclic symmetry).
     pub purity: f64,
+    /// Modal damping ratio zeta from the damped (and, when on, gyroscopic) eigenvalues
+    /// (dimensionless, module docs); None for the rigid-body mode (no oscillation) or when the
+    /// damped eigenproblem did not converge.
+    pub damping_ratio: Option<f64>,
     /// Mass-normalised mode shape (m or rad per sqrt(kg)).
     pub shape: Vec<f64>,
 }
@@ -235,6 +247,7 @@ impl GearModel {
             harmonic: 0,
             multiplicity: 1,
             purity: 1.0,
+            damping_ratio: None,
             shape: q.iter().zip(&isq).map(|(x, s)| x * s).collect(),
         });
         let n_el = n - 1;
@@ -296,6 +309,7 @@ impl GearModel {
                         harmonic: kc,
                         multiplicity,
                         purity: e.min(1.0),
+                        damping_ratio: None,
                         shape: to_shape(&u),
                     });
                 }
@@ -315,6 +329,7 @@ impl GearModel {
                         harmonic: best.0,
                         multiplicity: d,
                         purity: best.1.min(1.0),
+                        damping_ratio: None,
                         shape: to_shape(u),
                     });
                 }
@@ -332,12 +347,145 @@ impl GearModel {
                 .total_cmp(&b.frequency_hz)
                 .then(a.harmonic.cmp(&b.harmonic))
         });
+        self.add_damping_ratios(&mut modes);
         Ok(ModalAnalysis {
             modes,
             condition_number,
             relative_error,
         })
     }
+}
+
+impl GearModel {
+    /// Set each mode's `damping_ratio` from the damped (and gyroscopic, when on) eigenvalues.
+    fn add_damping_ratios(&self, modes: &mut [Mode]) {
+        let k = self.stiffness_matrix();
+        let mut d = self.damping_matrix();
+        if self.has_gyroscopic() {
+            d += self.gyroscopic_matrix();
+        }
+        let shapes: Vec<&[f64]> = modes.iter().map(|m| m.shape.as_slice()).collect();
+        let zeta = modal_damping_ratios(&self.mass, &k, &d, &shapes);
+        for (i, m) in modes.iter_mut().enumerate() {
+            m.damping_ratio = match (&zeta, m.class) {
+                (_, ModeClass::RigidBody) | (None, _) => None,
+                (Some(z), _) => z[i],
+            };
+        }
+    }
+}
+
+/// Modal damping ratios of M q'' + D q' + K q = 0 (M = diag(`mass`), D the damping matrix plus
+/// any gyroscopic one), one per undamped mode shape of `shapes` (mass-normalised, q
+/// coordinates): the damped eigenvalues are matched to the shapes (module docs) and zeta =
+/// -Re(l1 + l2) / (2 sqrt|l1 l2|). None for the whole list when the Schur decomposition does not
+/// converge; None for a shape left with fewer than two eigenvalues or with |l1 l2| at rounding
+/// level (a rigid-body mode).
+pub fn modal_damping_ratios(
+    mass: &[f64],
+    k: &DMatrix<f64>,
+    d: &DMatrix<f64>,
+    shapes: &[&[f64]],
+) -> Option<Vec<Option<f64>>> {
+    let n = mass.len();
+    let isq: Vec<f64> = mass.iter().map(|m| 1.0 / m.sqrt()).collect();
+    // Mass-weighted coordinates y = M^1/2 q: A = [[0, I], [-K~, -D~]], K~ = M^-1/2 K M^-1/2.
+    let kt = DMatrix::from_fn(n, n, |i, j| k[(i, j)] * isq[i] * isq[j]);
+    let dt = DMatrix::from_fn(n, n, |i, j| d[(i, j)] * isq[i] * isq[j]);
+    let mut a = DMatrix::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        a[(i, n + i)] = 1.0;
+        for j in 0..n {
+            a[(n + i, j)] = -kt[(i, j)];
+            a[(n + i, n + j)] = -dt[(i, j)];
+        }
+    }
+    let eig = Schur::try_new(a, 1e-14, 10_000)?.complex_eigenvalues();
+    let amax = eig.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+    // Units: a conjugate pair (its Im > 0 member, counts twice) or a real eigenvalue (once).
+    let units: Vec<(Complex<f64>, usize)> = eig
+        .iter()
+        .filter(|z| z.im >= 0.0)
+        .map(|&z| (z, if z.im > 0.0 { 2 } else { 1 }))
+        .collect();
+    let u: Vec<DVector<f64>> = shapes
+        .iter()
+        .map(|s| DVector::from_iterator(n, s.iter().zip(mass).map(|(x, m)| x * m.sqrt())))
+        .collect();
+    let mut score = Vec::with_capacity(units.len() * u.len());
+    for (ui, (lam, _)) in units.iter().enumerate() {
+        let x = quadratic_eigenvector(&kt, &dt, *lam, amax);
+        let xx: f64 = x.iter().map(|c| c.norm_sqr()).sum();
+        for (mi, um) in u.iter().enumerate() {
+            let p: Complex<f64> = um.iter().zip(x.iter()).map(|(a, b)| b * *a).sum();
+            let uu = um.norm_squared();
+            score.push((p.norm_sqr() / (xx * uu).max(f64::MIN_POSITIVE), ui, mi));
+        }
+    }
+    // Greedy by descending resemblance, two eigenvalues per mode.
+    score.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut taken = vec![false; units.len()];
+    let mut got: Vec<Vec<Complex<f64>>> = vec![Vec::new(); u.len()];
+    for (_, ui, mi) in score {
+        let (lam, w) = units[ui];
+        if taken[ui] || got[mi].len() + w > 2 {
+            continue;
+        }
+        taken[ui] = true;
+        got[mi].push(lam);
+        if w == 2 {
+            got[mi].push(lam.conj());
+        }
+    }
+    Some(
+        got.iter()
+            .map(|l| {
+                if l.len() != 2 {
+                    return None;
+                }
+                let w2 = (l[0] * l[1]).norm();
+                let zeta = -(l[0] + l[1]).re / (2.0 * w2.sqrt());
+                (w2.sqrt() > 1e-7 * amax && zeta.is_finite()).then_some(zeta)
+            })
+            .collect(),
+    )
+}
+
+/// An eigenvector x of the quadratic pencil (lambda^2 I + lambda D~ + K~) x = 0 by two steps of
+/// inverse iteration at a shift 1e-10 |A| away from `lam` (so the LU does not meet an exactly
+/// singular pivot); `amax` is the spectral radius. Unit Euclidean norm.
+fn quadratic_eigenvector(
+    kt: &DMatrix<f64>,
+    dt: &DMatrix<f64>,
+    lam: Complex<f64>,
+    amax: f64,
+) -> DVector<Complex<f64>> {
+    let n = kt.nrows();
+    let s = lam + Complex::new(1e-10 * amax.max(1.0), 1e-10 * amax.max(1.0));
+    let q = DMatrix::from_fn(n, n, |i, j| {
+        let diag = if i == j {
+            s * s
+        } else {
+            Complex::new(0.0, 0.0)
+        };
+        diag + s * dt[(i, j)] + kt[(i, j)]
+    });
+    let lu = q.lu();
+    // A start vector with no symmetry of the model (planet patterns), so that it is not
+    // orthogonal to any eigenvector.
+    let mut x = DVector::from_fn(n, |i, _| Complex::new(1.0 + 0.37 * (i as f64).sin(), 0.1));
+    for _ in 0..2 {
+        match lu.solve(&x) {
+            Some(y) if y.iter().all(|c| c.re.is_finite() && c.im.is_finite()) => {
+                let nrm = y.norm();
+                if nrm > 0.0 {
+                    x = y.unscale(nrm);
+                }
+            }
+            _ => break,
+        }
+    }
+    x
 }
 
 fn class_of(k: usize, n: usize, rigid: bool) -> ModeClass {
@@ -368,6 +516,72 @@ mod tests {
         for lmin in [0.0, -1.0, f64::NAN] {
             let (c, e) = conditioning(lmin, 1.0, 44);
             assert!(c.is_infinite() && (e.is_nan() || e > MODAL_TOLERANCE));
+        }
+    }
+
+    /// Undamped frequencies (rad/s) and mass-normalised shapes of (K, M) by the symmetric
+    /// eigensolver: a path independent of the Schur decomposition under test.
+    fn undamped(mass: &[f64], k: &DMatrix<f64>) -> (Vec<f64>, Vec<Vec<f64>>) {
+        let n = mass.len();
+        let a = DMatrix::from_fn(n, n, |i, j| k[(i, j)] / (mass[i] * mass[j]).sqrt());
+        let e = SymmetricEigen::new(a);
+        let w = e.eigenvalues.iter().map(|l| l.sqrt()).collect();
+        let shapes = (0..n)
+            .map(|c| {
+                (0..n)
+                    .map(|i| e.eigenvectors[(i, c)] / mass[i].sqrt())
+                    .collect()
+            })
+            .collect();
+        (w, shapes)
+    }
+
+    #[test]
+    fn single_dof_damping_ratio_is_c_over_2_sqrt_km() {
+        // m x'' + c x' + k x = 0: zeta = c / (2 sqrt(k m)) exactly, under- and over-damped.
+        let (m, k): (f64, f64) = (3.0, 1200.0);
+        for zeta in [0.0, 1e-6, 0.05, 0.7, 2.5] {
+            let c = 2.0 * zeta * (k * m).sqrt();
+            let z = modal_damping_ratios(
+                &[m],
+                &DMatrix::from_element(1, 1, k),
+                &DMatrix::from_element(1, 1, c),
+                &[&[1.0 / m.sqrt()]],
+            )
+            .unwrap();
+            // 1e-12: a 2 x 2 eigenproblem, rounding only.
+            assert!((z[0].unwrap() - zeta).abs() < 1e-12, "{zeta}: {z:?}");
+        }
+    }
+
+    #[test]
+    fn rayleigh_damping_gives_alpha_over_2w_plus_beta_w_over_2() {
+        // Three masses in a chain to ground, C = alpha M + beta K: the modes are those of (K, M)
+        // and zeta_i = c_i / (2 sqrt(k_i m_i)) = alpha / (2 w_i) + beta w_i / 2 exactly; the
+        // second beta makes the highest mode over-damped (two real roots).
+        let mass = [2.0, 1.0, 1.5];
+        let (k1, k2, k3) = (1000.0, 800.0, 600.0);
+        let k =
+            DMatrix::from_row_slice(3, 3, &[k1 + k2, -k2, 0.0, -k2, k2 + k3, -k3, 0.0, -k3, k3]);
+        let (w, shapes) = undamped(&mass, &k);
+        let refs: Vec<&[f64]> = shapes.iter().map(|s| s.as_slice()).collect();
+        for (alpha, beta) in [(0.5, 1e-3), (2.0, 0.1), (0.0, 0.0)] {
+            let c = DMatrix::from_diagonal(&DVector::from_row_slice(&mass)) * alpha + &k * beta;
+            let z = modal_damping_ratios(&mass, &k, &c, &refs).unwrap();
+            for (i, wi) in w.iter().enumerate() {
+                let want = alpha / (2.0 * wi) + beta * wi / 2.0;
+                // 1e-9: a 6 x 6 eigenproblem of condition ~1e2, far above rounding.
+                assert!(
+                    (z[i].unwrap() - want).abs() < 1e-9 * want.max(1.0),
+                    "alpha {alpha} beta {beta} mode {i}: {:?} vs {want}",
+                    z[i]
+                );
+            }
+            if beta == 0.1 {
+                // The stiffest mode (the eigensolver's order is not sorted).
+                let top = (0..3).max_by(|&a, &b| w[a].total_cmp(&w[b])).unwrap();
+                assert!(z[top].unwrap() > 1.0, "{z:?}");
+            }
         }
     }
 }

@@ -10,5 +10,6 @@ mod exact_discretisation;
 mod gear_nonlinear;
 mod gear_physics;
 mod load_sharing;
+mod modal_damping;
 mod modes_conditioning;
 mod support_damping;
