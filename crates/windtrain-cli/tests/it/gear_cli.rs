@@ -30,6 +30,13 @@ fn modes_json_lists_classified_modes() {
     let doubles = modes.iter().filter(|m| m["multiplicity"] == 2).count();
     assert_eq!(doubles, 26, "13 double frequencies for N = 3");
     assert_eq!(modes[0]["class"], "rigid-body");
+    // Modal damping ratios: none for the rigid-body mode, positive for every elastic one.
+    assert!(modes[0].get("damping_ratio").is_none());
+    assert!(
+        modes[1..]
+            .iter()
+            .all(|m| m["damping_ratio"].as_f64().is_some_and(|z| z > 0.0))
+    );
     // --planets changes the model like --set gearbox.planet_count would (teeth must assemble).
     let v = json(
         &windtrain()
