@@ -316,6 +316,52 @@ pub fn write_run(
     Ok(files.iter().map(|p| path_text(p)).collect())
 }
 
+/// `windtrain gear simulate --out DIR` from Python, through the library call the CLI makes
+/// (`windtrain_study::gear_output`): `config` a dict with `gearbox` and `gear_solver` (strict, as
+/// the CLI's file), the torque as the CLI's `--torque-n-m`, `--torque FILE.csv` or `--torque-from
+/// RUN.outb` (the nominal torque when none). Writes the four CSVs and `summary.json`; returns the
+/// summary. Warnings as `WindtrainWarning`; another result in `out` is refused unless `overwrite`.
+#[pyfunction]
+#[pyo3(signature = (out, config = None, *, torque_n_m = None, torque_csv = None, torque_from = None, overwrite = false, n_threads = None, progress = false))]
+#[allow(clippy::too_many_arguments)]
+pub fn _write_gear_simulate<'py>(
+    py: Python<'py>,
+    out: PathBuf,
+    config: Option<&Bound<'py, PyAny>>,
+    torque_n_m: Option<f64>,
+    torque_csv: Option<PathBuf>,
+    torque_from: Option<PathBuf>,
+    overwrite: bool,
+    n_threads: Option<i64>,
+    progress: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    use windtrain::study::gear_output::{GearConfig, GearSimulation, TorqueInput};
+    let cfg: GearConfig = match config {
+        Some(c) if !c.is_none() => depy(c, "config")?,
+        _ => GearConfig::default(),
+    };
+    let torque = match (torque_from, torque_csv, torque_n_m) {
+        (Some(p), None, None) => TorqueInput::OpenFast(p),
+        (None, Some(p), None) => TorqueInput::Csv(p),
+        (None, None, Some(t)) => TorqueInput::Constant(t),
+        (None, None, None) => TorqueInput::Nominal,
+        _ => {
+            return Err(config_error(
+                Some("torque"),
+                "give at most one of torque_n_m, torque_csv and torque_from",
+            ));
+        }
+    };
+    let job = GearSimulation::prepare(cfg, torque).py_err()?;
+    warn_all(py, &job.warnings)?;
+    let threads = runner::threads_arg(n_threads)?;
+    let done = runner::run(py, "gear simulate", threads, progress, |p| {
+        job.run_to_folder(&out, overwrite, p)
+    })?
+    .py_err()?;
+    pythonize::pythonize(py, &done.summary).py_err()
+}
+
 /// A path as text for Python (lossless for the UTF-8 paths Python passes in).
 fn path_text(p: &std::path::Path) -> String {
     p.to_string_lossy().into_owned()
@@ -336,5 +382,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(paper_report, m)?)?;
     m.add_function(wrap_pyfunction!(write_run, m)?)?;
     m.add_function(wrap_pyfunction!(_run_cli, m)?)?;
+    m.add_function(wrap_pyfunction!(_write_gear_simulate, m)?)?;
     Ok(())
 }

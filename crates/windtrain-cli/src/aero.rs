@@ -400,19 +400,10 @@ struct AeroSummary {
     seed: u64,
     /// Period of the generated field (covers aero.start_time_s + duration), s; None for a file.
     field_duration_s: Option<f64>,
-    samples: usize,
     dt_s: f64,
-    mean_torque_n_m: f64,
-    std_torque_n_m: f64,
-    min_torque_n_m: f64,
-    max_torque_n_m: f64,
-    mean_power_w: f64,
-    mean_thrust_n: f64,
-    elements_converged: u64,
-    elements_fallback: u64,
-    elements_no_valid_phi: u64,
-    /// The first no-valid-phi elements with time and position (at most 20).
-    first_no_valid_phi: Vec<windtrain_aero::NoValidPhiEvent>,
+    /// Hub torque, power and thrust statistics and the element counts (the library's).
+    #[serde(flatten)]
+    stats: windtrain_study::rotor_stats::RotorStats,
     /// Warnings of the wind and rotor stages (e.g. a wind file wrapped in time).
     warnings: Vec<String>,
     wall_s: f64,
@@ -496,11 +487,6 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
             cfg.aero.duration_s, scenario.simulation.seed, cfg.aero.yaw_misalignment_rad
         ),
     )?;
-    let ts = &run.series;
-    let n = ts.len().max(1) as f64;
-    let q = &ts.hub_torque_n_m;
-    let mean = q.iter().sum::<f64>() / n;
-    let std = (q.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
     let source = match (&a.wind, &bts) {
         (Some(w), Some(b)) => format!(
             "{} (hub height {} m in the file, turbine {} m; no tower shadow in .bts)",
@@ -519,18 +505,8 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
         turbine: t.name.clone(),
         seed: scenario.simulation.seed,
         field_duration_s: bts.is_none().then_some(cfg.wind.duration_s),
-        samples: ts.len(),
         dt_s: cfg.aero.dt_s,
-        mean_torque_n_m: mean,
-        std_torque_n_m: std,
-        min_torque_n_m: q.iter().cloned().fold(f64::INFINITY, f64::min),
-        max_torque_n_m: q.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-        mean_power_w: ts.power_w.iter().sum::<f64>() / n,
-        mean_thrust_n: ts.rotor_thrust_n.iter().sum::<f64>() / n,
-        elements_converged: ts.n_converged.iter().map(|&x| x as u64).sum(),
-        elements_fallback: ts.n_fallback.iter().map(|&x| x as u64).sum(),
-        elements_no_valid_phi: ts.n_no_valid_phi.iter().map(|&x| x as u64).sum(),
-        first_no_valid_phi: ts.no_valid_phi_events.iter().take(20).copied().collect(),
+        stats: windtrain_study::rotor_stats::RotorStats::of(&run.series),
         warnings: run.warnings.iter().map(|w| w.to_string()).collect(),
         wall_s,
     };
@@ -539,15 +515,15 @@ pub fn run_aero(a: AeroArgs) -> CliResult {
     let text = format!(
         "wind: {source}\nwrote {} ({} samples, dt {} s) for {}: hub torque mean {:.4} MN m, std {:.1} kN m, range {:.4}..{:.4} MN m; mean power {:.3} MW; elements no valid phi: {}; {:.2} s",
         path.display(),
-        s.samples,
+        s.stats.samples,
         s.dt_s,
         s.turbine,
-        s.mean_torque_n_m / 1e6,
-        s.std_torque_n_m / 1e3,
-        s.min_torque_n_m / 1e6,
-        s.max_torque_n_m / 1e6,
-        s.mean_power_w / 1e6,
-        s.elements_no_valid_phi,
+        s.stats.mean_torque_n_m / 1e6,
+        s.stats.std_torque_n_m / 1e3,
+        s.stats.min_torque_n_m / 1e6,
+        s.stats.max_torque_n_m / 1e6,
+        s.stats.mean_power_w / 1e6,
+        s.stats.elements_no_valid_phi,
         s.wall_s
     );
     a.common.report(&s, &text)

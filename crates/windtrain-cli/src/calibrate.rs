@@ -10,8 +10,8 @@
 use std::path::PathBuf;
 
 use windtrain_study::calibrate::{
-    Calibration, CalibrationSpec, FreeParameter, Scale, Target, calibrate, paper_table3_conditions,
-    read_spec, write_calibrated,
+    CalibrationSpec, FreeParameter, Scale, Target, calibrate, paper_table3_conditions, read_spec,
+    write_calibrated,
 };
 
 use super::common::{CliError, CliResult, Common};
@@ -111,53 +111,6 @@ fn parse_free(s: &str) -> Result<FreeParameter, CliError> {
     })
 }
 
-/// Text summary of a calibration.
-fn text(c: &Calibration) -> String {
-    let mut s = String::new();
-    s.push_str(&format!("{}\n", c.verdict));
-    s.push_str("parameters:\n");
-    for p in &c.parameters {
-        s.push_str(&format!(
-            "  {} = {:.6e}  (start {:.3e}, bounds {:e}..{:e}{}{})\n",
-            p.path,
-            p.value,
-            p.start,
-            p.lower,
-            p.upper,
-            if p.at_bound { ", on a bound" } else { "" },
-            if p.superposed {
-                ", superposed"
-            } else {
-                ", re-simulated"
-            }
-        ));
-    }
-    s.push_str("targets:\n");
-    for t in &c.targets {
-        s.push_str(&format!(
-            "  {:<9} target {:.5}  achieved {:.5}  residual {:+.2e}  (predicted {:.5})\n",
-            t.quantity, t.target, t.achieved, t.residual, t.predicted
-        ));
-    }
-    s.push_str("sensitivity d target / d parameter (per field unit):\n");
-    for (t, row) in c.targets.iter().zip(&c.sensitivity) {
-        s.push_str(&format!(
-            "  {:<9} {}\n",
-            t.quantity,
-            row.iter()
-                .map(|v| format!("{v:+.4e}"))
-                .collect::<Vec<_>>()
-                .join("  ")
-        ));
-    }
-    s.push_str(&format!("uniqueness: {}\n", c.uniqueness));
-    s.push_str(&format!(
-        "cost: {} iterations, {} starts, {} evaluations, {} gear simulations, {:.1} s",
-        c.iterations, c.starts, c.evaluations, c.simulations, c.elapsed_s
-    ));
-    s
-}
-
 /// Run `windtrain calibrate`.
 pub fn run(a: Args) -> CliResult {
     let base: windtrain_study::Scenario = a.common.load()?;
@@ -191,7 +144,7 @@ pub fn run(a: Args) -> CliResult {
         .common
         .run_with_progress("calibrate", |p| calibrate(&base, &spec, p))?;
     if let Some(out) = &a.out {
-        write_calibrated(&c, out, "Calibrated scenario (windtrain calibrate)")?;
+        write_calibrated(&c, out, windtrain_study::calibrate::CALIBRATE_TITLE)?;
     }
     #[derive(serde::Serialize)]
     struct Summary<'a> {
@@ -234,7 +187,8 @@ pub fn run(a: Args) -> CliResult {
         elapsed_s: c.elapsed_s,
         out: a.out.as_ref().map(|p| p.display().to_string()),
     };
-    a.common.report(&summary, &text(&c))?;
+    let text = windtrain_study::calibrate::calibration_text(&c);
+    a.common.report(&summary, &text)?;
     if a.strict && !c.feasible {
         return Err(CliError::failed(format!(
             "calibration infeasible: {}",

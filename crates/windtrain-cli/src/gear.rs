@@ -5,36 +5,12 @@
 //! `--set gearbox.sun_support_n_per_m=1e7` means the same thing here and in `windtrain run`.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use serde::{Deserialize, Serialize};
-use windtrain_core::{ConfigError, Validate};
-use windtrain_gear::{
-    GearModel, GearRun, GearSimConfig, GearboxConfig, ModeClass, TorqueSeries, simulate,
-};
-
-use windtrain_study::timeseries::TimeSeries;
+use windtrain_gear::{GearModel, GearRun, GearboxConfig, ModeClass};
+use windtrain_study::gear_output::{GearConfig, GearSimulation, TorqueInput};
 
 use super::common::{CliError, CliResult, Common};
-
-/// Configuration of the `windtrain gear` commands.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct GearCommandConfig {
-    /// The gearbox.
-    pub gearbox: GearboxConfig,
-    /// The time integration (used by `simulate`).
-    pub gear_solver: GearSimConfig,
-}
-
-impl Validate for GearCommandConfig {
-    fn validate(&self) -> Result<(), ConfigError> {
-        self.gearbox.validate().map_err(|e| e.prefixed("gearbox"))?;
-        self.gear_solver
-            .validate()
-            .map_err(|e| e.prefixed("gear_solver"))
-    }
-}
 
 /// The `--set` help of the gear commands: an example of their own sections.
 const SET_HELP: &str = "Override one field, e.g. `--set gearbox.sun_support_n_per_m=1e7` \
@@ -135,8 +111,8 @@ pub fn run(a: Args) -> CliResult {
 
 /// The gear configuration of `--config`: a gear file (sections `gearbox`, `gear_solver`) or a
 /// full scenario file, of which the `gearbox` and `gear_solver` sections are used (review L9).
-fn load_config(common: &Common) -> Result<GearCommandConfig, CliError> {
-    let first = match common.load::<GearCommandConfig>() {
+fn load_config(common: &Common) -> Result<GearConfig, CliError> {
+    let first = match common.load::<GearConfig>() {
         Ok(c) => return Ok(c),
         Err(e) => e,
     };
@@ -144,7 +120,7 @@ fn load_config(common: &Common) -> Result<GearCommandConfig, CliError> {
         return Err(first);
     }
     match common.load::<windtrain_study::scenario::Scenario>() {
-        Ok(s) => Ok(GearCommandConfig {
+        Ok(s) => Ok(GearConfig {
             gearbox: s.gearbox,
             gear_solver: s.gear_solver,
         }),
@@ -408,142 +384,6 @@ fn run_static(a: StaticArgs) -> CliResult {
     a.common.report(&summary, &text)
 }
 
-/// The rotor torque of an OpenFAST output file (RotTorq or LSShftTq, in N m) on its time column,
-/// and the mean of its rotor speed (RotSpeed, rpm) if it has one.
-fn openfast_torque(path: &Path) -> Result<(TorqueSeries, Option<f64>), CliError> {
-    let f = windtrain_study::openfast_out::read(path).map_err(CliError::input)?;
-    let (_, torque_n_m) = f.rotor_torque_n_m().map_err(CliError::input)?;
-    let rpm = f
-        .rotor_speed_rpm()
-        .ok()
-        .filter(|v| !v.is_empty())
-        .map(|v| v.iter().sum::<f64>() / v.len() as f64);
-    let series = TorqueSeries {
-        time_s: f.time_s,
-        torque_n_m,
-    };
-    Ok((series, rpm))
-}
-
-/// `--torque-from`: the record fitted to the run (re-based to its first sample, refused when too
-/// short or a single sample: [`windtrain_study::pipeline::fit_external_torque`]); the carrier
-/// turns at the record's mean RotSpeed when it has one. Returns the series and what to state in
-/// the summary (with the warnings to print and record).
-fn torque_from_record(
-    path: &Path,
-    cfg: &mut GearCommandConfig,
-) -> Result<(TorqueSeries, serde_json::Value, Vec<String>), CliError> {
-    let (mut s, rpm) = openfast_torque(path)?;
-    let name = path.display().to_string();
-    if let Some(rpm) = rpm {
-        cfg.gearbox.carrier_speed_rpm = rpm;
-        cfg.validate().map_err(|e| {
-            CliError::input(format!(
-                "{name}: the mean RotSpeed {rpm} rpm as carrier speed: {e}"
-            ))
-        })?;
-    }
-    let fit = windtrain_study::pipeline::fit_external_torque(
-        &mut s,
-        cfg.gear_solver.duration_s,
-        cfg.gearbox.nominal_carrier_torque_n_m(),
-        &name,
-    )?;
-    let record = serde_json::json!({
-        "file": name,
-        "time_shift_s": fit.shift_s,
-        "carrier_speed_rpm": cfg.gearbox.carrier_speed_rpm,
-        "carrier_speed_from": if rpm.is_some() { "mean of RotSpeed" } else { "gearbox.carrier_speed_rpm" },
-    });
-    Ok((s, record, fit.warnings))
-}
-
-/// Read a two-column CSV (time s, torque N m); a non-numeric first line is a header.
-fn read_torque_csv(path: &Path) -> Result<TorqueSeries, CliError> {
-    let text = windtrain_core::fsio::read_text(path)
-        .map_err(|e| CliError::input(format!("cannot read {}: {e}", path.display())))?;
-    parse_torque_csv(&text, &path.display().to_string())
-}
-
-/// The series of a torque CSV's text (see [`read_torque_csv`]); `name` names the file in errors.
-pub(crate) fn parse_torque_csv(text: &str, name: &str) -> Result<TorqueSeries, CliError> {
-    let mut time_s = Vec::new();
-    let mut torque_n_m = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let line = line.trim();
-        if line.is_empty() || line.starts_with('#') {
-            continue;
-        }
-        let cols: Vec<&str> = line
-            .split([',', ';', '\t', ' '])
-            .map(|c| c.trim_matches(['"', '\'']))
-            .filter(|c| !c.is_empty())
-            .collect();
-        let parsed: Option<(f64, f64)> = match cols.as_slice() {
-            [a, b] => a.parse().ok().zip(b.parse().ok()),
-            [a, _, _, ..] if a.parse::<f64>().is_ok() => {
-                // A decimal comma (`0,1,300000`) or an extra column would be misread silently.
-                return Err(CliError::input(format!(
-                    "{}:{}: {} columns, expected two (time in s, torque in N m; a decimal point, \
-                     not a comma)",
-                    name,
-                    i + 1,
-                    cols.len()
-                )));
-            }
-            _ => None,
-        };
-        match parsed {
-            Some((t, q)) => {
-                time_s.push(t);
-                torque_n_m.push(q);
-            }
-            None if time_s.is_empty() && i == 0 => continue, // header
-            None => {
-                return Err(CliError::input(format!(
-                    "{}:{}: expected two numbers (time in s, torque in N m), got `{line}`",
-                    name,
-                    i + 1
-                )));
-            }
-        }
-    }
-    let s = TorqueSeries { time_s, torque_n_m };
-    s.check()
-        .map_err(|e| CliError::input(format!("{name}: {e}")))?;
-    Ok(s)
-}
-
-/// A torque series of more than one row must span the run `[0, duration_s]` (1 ms slack): outside
-/// its times it would be extrapolated silently.
-fn covers_run(s: &TorqueSeries, duration_s: f64, path: &Path) -> CliResult {
-    let (Some(&t0), Some(&t1)) = (s.time_s.first(), s.time_s.last()) else {
-        return Ok(());
-    };
-    if s.time_s.len() > 1 && (t0 > 1e-3 || t1 < duration_s - 1e-3) {
-        return Err(CliError::input(format!(
-            "{}: the torque series covers {t0} .. {t1} s but the run needs 0 .. {duration_s} s",
-            path.display()
-        )));
-    }
-    Ok(())
-}
-
-/// Write `cols` (one per name, each on `time`) through the study's one CSV writer.
-fn write_csv(path: &Path, names: &[(String, &str)], time: &[f64], cols: &[Vec<f64>]) -> CliResult {
-    let mut ts = TimeSeries::new(time.to_vec());
-    for ((name, unit), c) in names.iter().zip(cols) {
-        ts.push(name, unit, c.clone())?;
-    }
-    ts.write_csv(path)?;
-    Ok(())
-}
-
-/// Unit of a displacement DOF by its name: rotations (`*_theta`) in rad, translations in m.
-fn dof_unit(name: &str) -> &'static str {
-    if name.ends_with("theta") { "rad" } else { "m" }
-}
-
 /// "N RK4 steps of h s (stability limit ...)" or "N exact-discretisation steps of h s (...)".
 fn steps_line(run: &GearRun, requested: windtrain_gear::GearIntegrator) -> String {
     let line = steps_of(run);
@@ -592,6 +432,16 @@ fn sl_line(run: &GearRun) -> String {
     )
 }
 
+/// A study error of the gear commands as the CLI reports it: a configuration or gear error in
+/// its own words (no "invalid scenario" or "gear stage" prefix: this command has no scenario).
+fn stage_error(e: windtrain_study::StudyError) -> CliError {
+    match e {
+        windtrain_study::StudyError::Config(c) => CliError::from(c),
+        windtrain_study::StudyError::Gear(g) => CliError::from(g),
+        other => CliError::from(other),
+    }
+}
+
 fn run_simulate(a: SimulateArgs) -> CliResult {
     let mut cfg = load_config(&a.common)?;
     if let Some(d) = a.duration_s {
@@ -608,109 +458,28 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
     if a.step_s.is_some() {
         cfg.gear_solver.step_s = a.step_s;
     }
-    cfg.validate()?;
-    let mut record = serde_json::Value::Null;
-    let mut record_warnings = Vec::new();
-    let torque = match (&a.torque_from, &a.torque, a.torque_n_m) {
-        (Some(p), _, _) => {
-            let (s, r, w) = torque_from_record(p, &mut cfg)?;
-            a.common.warn(&w);
-            (record, record_warnings) = (r, w);
-            s
-        }
-        (None, Some(p), _) => {
-            let s = read_torque_csv(p)?;
-            covers_run(&s, cfg.gear_solver.duration_s, p)?;
-            s
-        }
-        (None, None, Some(t)) => TorqueSeries::constant(t),
-        (None, None, None) => TorqueSeries::constant(cfg.gearbox.nominal_carrier_torque_n_m()),
+    let torque = match (a.torque_from, a.torque, a.torque_n_m) {
+        (Some(p), _, _) => TorqueInput::OpenFast(p),
+        (None, Some(p), _) => TorqueInput::Csv(p),
+        (None, None, Some(t)) => TorqueInput::Constant(t),
+        (None, None, None) => TorqueInput::Nominal,
     };
-    let model = build(&cfg.gearbox, &a.common)?;
-    // Checked and locked before the run; the record covers the configuration and the torque.
-    let what =
-        serde_json::json!({"config": &cfg, "torque": &torque.torque_n_m, "time": &torque.time_s});
-    let dir = crate::study::open_out(&a.out, "gear-simulate", &what, a.overwrite)?;
-    let t0 = std::time::Instant::now();
-    let sim = cfg.gear_solver.clone();
-    let run: GearRun = a
+    let job = GearSimulation::prepare(cfg, torque).map_err(stage_error)?;
+    a.common.warn(&job.warnings);
+    let done = a
         .common
-        .run_with_progress("gear simulate", |p| simulate(&model, &torque, &sim, p))?;
-    let wall = t0.elapsed().as_secs_f64();
-    let named = |names: &[String], prefix: &str, unit: &'static str| -> Vec<(String, &str)> {
-        names
-            .iter()
-            .map(|n| (format!("{prefix}{n}"), unit))
-            .collect()
-    };
-    write_csv(
-        &a.out.join("mesh_forces.csv"),
-        &named(&run.mesh_names, "", "N"),
-        &run.time_s,
-        &run.mesh_force_n,
-    )?;
-    write_csv(
-        &a.out.join("load_sharing.csv"),
-        &named(&run.mesh_names, "sl_", "-"),
-        &run.time_s,
-        &run.sl,
-    )?;
-    let dofs: Vec<(String, &str)> = run
-        .dof_names
-        .iter()
-        .map(|n| (n.clone(), dof_unit(n)))
-        .collect();
-    write_csv(
-        &a.out.join("displacements.csv"),
-        &dofs,
-        &run.time_s,
-        &run.displacement,
-    )?;
-    write_csv(
-        &a.out.join("bearing_forces.csv"),
-        &named(&run.bearing_names, "", "N"),
-        &run.time_s,
-        &run.bearing_force_n,
-    )?;
-    let mut summary = serde_json::json!({
-        "global": run.global,
-        "peak_to_peak": run.peak_to_peak,
-        "load_sharing": run.load_sharing,
-        "planet_sharing": run.planet_sharing,
-        "window_start_s": sim.transient_s,
-        "window_samples": run.window_samples,
-        "unloaded_samples": run.unloaded_samples,
-        "valid": run.valid,
-        "tensile_samples": run.tensile_samples,
-        "integrator": run.integrator,
-        "step_s": run.step_s,
-        "step_limit_s": run.step_limit_s,
-        "step_count": run.step_count,
-        "duration_s": run.time_s.last().copied().unwrap_or(0.0),
-        "output_rate_hz": sim.output_rate_hz,
-        "wall_time_s": wall,
-        "files": ["mesh_forces.csv", "load_sharing.csv", "displacements.csv", "bearing_forces.csv"],
-        "warnings": model.warnings.iter().chain(&record_warnings).collect::<Vec<_>>(),
-        "config": cfg,
-    });
-    if !record.is_null() {
-        summary["torque_record"] = record;
-    }
-    windtrain_study::timeseries::write_json(&a.out.join("summary.json"), &summary)?;
-    dir.finish(&[
-        "mesh_forces.csv",
-        "load_sharing.csv",
-        "displacements.csv",
-        "bearing_forces.csv",
-        "summary.json",
-    ])?;
+        .run_with_progress("gear simulate", |p| {
+            job.run_to_folder(&a.out, a.overwrite, p)
+        })
+        .map_err(stage_error)?;
+    let (run, sim) = (&done.run, &job.config.gear_solver);
     let text = format!(
         "simulated {:.3} s in {:.2} s wall: {}\n{}\nwrote {}",
         run.time_s.last().copied().unwrap_or(0.0),
-        wall,
-        steps_line(&run, sim.integrator),
-        sl_line(&run),
+        done.wall_time_s,
+        steps_line(run, sim.integrator),
+        sl_line(run),
         a.out.display()
     );
-    a.common.report(&summary, &text)
+    a.common.report(&done.summary, &text)
 }

@@ -21,13 +21,6 @@ mod wind;
 
 use clap::{Parser, Subcommand};
 
-/// The series of a torque CSV's text as `gear simulate --torque FILE` reads it (time in s,
-/// carrier torque in N m), checked; `name` names the file in the message. Public for the fuzz
-/// tests (tests/fuzz_torque_csv.rs).
-pub fn parse_torque_csv(text: &str, name: &str) -> Result<windtrain_gear::TorqueSeries, String> {
-    gear::parse_torque_csv(text, name).map_err(|e| e.to_string())
-}
-
 /// windtrain: turbulent wind -> BEM rotor -> herringbone planetary gearbox.
 #[derive(Debug, Parser)]
 #[command(name = "windtrain", version, about, long_about = None, propagate_version = true)]

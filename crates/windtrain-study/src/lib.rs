@@ -7,26 +7,31 @@
 //! - [`scenario`]: the strict scenario file (wind, turbine, gearbox, simulation, study) and its
 //!   cross-section validation;
 //! - [`pipeline`]: `run_scenario`, wind -> aero -> gear; [`output`]: what `windtrain run` writes;
+//!   [`gear_output`]: what `windtrain gear simulate` writes; [`rotor_stats`]: the statistics
+//!   `windtrain aero` reports;
 //! - [`loadsharing`]: eqs. 39-40, load sharing from mesh forces and window statistics;
 //! - [`sweep`]: the parallel, resumable sweep driver and the one scenario sweep both front ends
 //!   call;
 //! - [`calibrate`]: fitting free gearbox parameters to target load-sharing factors;
 //! - [`paper_tables`]: the data of the paper's Tables 3 and 4 and the wind-effect switches;
 //! - [`timeseries`]: CSV and OpenFAST-style `.out` writers; [`openfast_out`]: the `.out`/`.outb`
-//!   reader;
+//!   reader; [`torque_csv`]: the carrier-torque CSV reader;
 //! - [`warnings`]: the one channel for warnings about a scenario;
 //! - [`error`]: the study's error type.
 
 pub mod calibrate;
 pub mod error;
+pub mod gear_output;
 pub mod loadsharing;
 pub mod openfast_out;
 pub mod output;
 pub mod paper_tables;
 pub mod pipeline;
+pub mod rotor_stats;
 pub mod scenario;
 pub mod sweep;
 pub mod timeseries;
+pub mod torque_csv;
 pub mod warnings;
 
 pub use error::StudyError;

@@ -1,6 +1,7 @@
 //! Fuzz tests of the study's inputs: scenario files (TOML and JSON) loaded the way `windtrain
 //! run` loads them, `--set` overrides of the real scenario's fields, the calibration spec, and
-//! OpenFAST output files (binary `.outb` and text `.out`, read by `gear simulate --torque-from`).
+//! OpenFAST output files (binary `.outb` and text `.out`, read by `gear simulate --torque-from`),
+//! and torque CSVs (`torque_csv::parse`, read by `gear simulate --torque`).
 //! Seeds are the scenarios and the spec in data/scenarios, the default scenario written out, and
 //! the committed `.outb` fixture; mutations as in tests/support/mutate.rs. A scenario that loads
 //! must validate, hold only finite numbers and round-trip through JSON; an OpenFAST file that
@@ -399,4 +400,65 @@ fn regressions_found_by_fuzzing() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("r.out") && e.contains("not finite"), "{e}");
+}
+
+/// Small torque series (time s, carrier torque N m), comma, semicolon and tab separated, with a
+/// header and a comment.
+fn torque_csv_seeds() -> Vec<Vec<u8>> {
+    let rows = |sep: &str| -> String {
+        (0..40)
+            .map(|k| {
+                let t = 0.05 * k as f64;
+                format!("{t:.2}{sep}{:.6e}\n", 1.2e6 + 5e4 * (t * 3.0).sin())
+            })
+            .collect()
+    };
+    vec![
+        format!("time_s,torque_n_m\n{}", rows(",")).into_bytes(),
+        format!(
+            "\"t\";\"q\"\n# carrier torque from a rotor run\n{}",
+            rows(";")
+        )
+        .into_bytes(),
+        rows("\t").into_bytes(),
+        b"0 1000000\n".to_vec(),
+    ]
+}
+
+/// A torque CSV that parses is a checked series: finite, strictly increasing times, finite
+/// torques, at least one row; an error names the file.
+#[test]
+fn fuzz_torque_csv() {
+    use windtrain_study::torque_csv::parse;
+    let seeds = torque_csv_seeds();
+    let name = "fuzz_torque.csv";
+    for s in &seeds {
+        parse(std::str::from_utf8(s).unwrap(), name).unwrap();
+    }
+    mutate::fuzz(
+        "torque_csv",
+        5000,
+        |rng| {
+            mutate::mutate_any(
+                rng,
+                &seeds,
+                &["#", ",", ";", "\t", "\"", "time_s,torque_n_m"],
+            )
+        },
+        |input| match parse(&String::from_utf8_lossy(input), name) {
+            Ok(s) => {
+                mutate::all_finite("time_s", &s.time_s)?;
+                mutate::all_finite("torque_n_m", &s.torque_n_m)?;
+                if s.time_s.is_empty() || s.time_s.len() != s.torque_n_m.len() {
+                    return Err("accepted an empty or ragged series".into());
+                }
+                if s.time_s.windows(2).any(|w| w[1] <= w[0]) {
+                    return Err("accepted times that do not increase".into());
+                }
+                Ok(true)
+            }
+            Err(e) if e.to_string().contains(name) => Ok(false),
+            Err(e) => Err(format!("error does not name the file: {e}")),
+        },
+    );
 }

@@ -42,7 +42,7 @@ use windtrain_gear::{MeshKind, PlanetSharing, Side};
 
 use evaluator::{Evaluator, Problem};
 use fit::{Fit, halton, jacobian, levenberg_marquardt, singular_values};
-pub use toml::{calibrated_toml, write_calibrated};
+pub use toml::{CALIBRATE_TITLE, calibrated_toml, calibration_text, write_calibrated};
 
 use crate::error::StudyError;
 use crate::pipeline::{aero_stage, gear_stage};
