@@ -466,11 +466,11 @@ fn run_simulate(a: SimulateArgs) -> CliResult {
     };
     let job = GearSimulation::prepare(cfg, torque).map_err(stage_error)?;
     a.common.warn(&job.warnings);
+    // Checked and locked before the run (a panic in it leaves the folder marked incomplete).
+    let dir = job.open_folder(&a.out, a.overwrite).map_err(stage_error)?;
     let done = a
         .common
-        .run_with_progress("gear simulate", |p| {
-            job.run_to_folder(&a.out, a.overwrite, p)
-        })
+        .run_with_progress("gear simulate", |p| job.run_into(dir, p))
         .map_err(stage_error)?;
     let (run, sim) = (&done.run, &job.config.gear_solver);
     let text = format!(

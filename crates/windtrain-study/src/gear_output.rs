@@ -157,8 +157,19 @@ impl GearSimulation {
         overwrite: bool,
         progress: &Progress,
     ) -> Result<GearSimulated, StudyError> {
-        let dir = OutDir::open(out, GEAR_SIMULATE_KIND, &self.hash()?, overwrite)
-            .map_err(outdir_error)?;
+        let dir = self.open_folder(out, overwrite)?;
+        self.run_into(dir, progress)
+    }
+
+    /// Check and lock the output folder `out` before any work (see [`Self::run_to_folder`]).
+    pub fn open_folder(&self, out: &Path, overwrite: bool) -> Result<OutDir, StudyError> {
+        OutDir::open(out, GEAR_SIMULATE_KIND, &self.hash()?, overwrite).map_err(outdir_error)
+    }
+
+    /// Simulate and write the folder `dir` (from [`Self::open_folder`]); a failure leaves it
+    /// recorded as incomplete.
+    pub fn run_into(&self, dir: OutDir, progress: &Progress) -> Result<GearSimulated, StudyError> {
+        let out = dir.path().to_path_buf();
         let t0 = std::time::Instant::now();
         let run = windtrain_gear::simulate(
             &self.model,
@@ -167,7 +178,7 @@ impl GearSimulation {
             progress,
         )?;
         let wall_time_s = t0.elapsed().as_secs_f64();
-        write_series(&run, out)?;
+        write_series(&run, &out)?;
         let summary = self.summary(&run, wall_time_s);
         write_json(&out.join("summary.json"), &summary)?;
         let files = dir.finish(&GEAR_SIMULATE_FILES).map_err(outdir_error)?;

@@ -10,7 +10,7 @@
 use windtrain_core::Progress;
 use windtrain_study::Scenario;
 use windtrain_study::calibrate::{
-    CalibrationSpec, FreeParameter, Scale, Target, calibrate, calibrated_toml,
+    CalibrationSpec, FreeParameter, Scale, Target, calibrate, calibrated_toml, calibration_text,
 };
 
 /// A short, deterministic base: no turbulence or shadow, 1 s with 0.3 s transient.
@@ -118,6 +118,17 @@ fn amplitudes_are_recovered_within_one_percent() {
     let text = calibrated_toml(&c, "test").unwrap();
     assert!(text.starts_with("# test"));
     assert!(text.contains("rp_left") && text.contains("[gearbox]"));
+    // What the front ends print is the header's own lines (one rendering) and the cost.
+    let header: Vec<&str> = text
+        .lines()
+        .take_while(|l| l.starts_with("# "))
+        .skip(2)
+        .map(|l| &l[2..])
+        .collect();
+    let printed = calibration_text(&c);
+    let lines: Vec<&str> = printed.lines().collect();
+    assert_eq!(lines[..lines.len() - 1], header[..]);
+    assert!(lines[lines.len() - 1].starts_with("Cost: "), "{printed}");
     let back: Scenario =
         windtrain_core::from_str_strict(&text, windtrain_core::ConfigFormat::Toml).unwrap();
     assert_eq!(back, c.scenario);
