@@ -24,11 +24,11 @@ use windtrain::core::{ConfigFormat, Validate, merge};
 use crate::errors::{IntoPyErr, PyResultExt};
 
 /// A Python object (dict, list, number, string, bool; numpy scalars and arrays too) as a JSON
-/// value tree, with the shortcuts of [`shortcuts`] expanded; `what` names the argument in the
-/// error message.
+/// value tree, with the shortcut both front ends accept expanded
+/// (`windtrain_core::config::expand_shortcuts`); `what` names the argument in the error message.
 pub fn to_value(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
     let mut v = bounded_value(obj, what)?;
-    shortcuts(&mut v)?;
+    windtrain::core::expand_shortcuts(&mut v).py_err()?;
     Ok(v)
 }
 
@@ -215,37 +215,6 @@ fn plain_python<'py>(obj: &Bound<'py, PyAny>, walk: &mut Walk<'_>) -> PyResult<B
     Ok(obj.clone())
 }
 
-/// Shortcuts a user expects in any wind section: `turbulence_class = "A"` (or "B", "C") for
-/// `turbulence_level = {kind = "iec-class", class = "A"}`, as the CLI's `--turbulence-class`.
-fn shortcuts(v: &mut Value) -> PyResult<()> {
-    let Value::Object(m) = v else { return Ok(()) };
-    if let Some(c) = m.remove("turbulence_class") {
-        if m.contains_key("turbulence_level") {
-            return Err(crate::errors::config_error(
-                Some("turbulence_class"),
-                "give turbulence_class or turbulence_level, not both",
-            ));
-        }
-        let class = match c.as_str().map(str::to_ascii_uppercase).as_deref() {
-            Some(s @ ("A" | "B" | "C")) => s.to_string(),
-            _ => {
-                return Err(crate::errors::config_error(
-                    Some("turbulence_class"),
-                    format!("turbulence_class = {c} is not one of \"A\", \"B\", \"C\""),
-                ));
-            }
-        };
-        m.insert(
-            "turbulence_level".into(),
-            serde_json::json!({"kind": "iec-class", "class": class}),
-        );
-    }
-    for x in m.values_mut() {
-        shortcuts(x)?;
-    }
-    Ok(())
-}
-
 /// A configuration as a JSON value tree.
 pub fn tree<T: Serialize>(cfg: &T) -> PyResult<Value> {
     serde_json::to_value(cfg).map_err(|e| crate::errors::config_error(None, e.to_string()))
@@ -261,80 +230,7 @@ where
     if let Some(o) = over {
         merge(&mut t, o);
     }
-    // An enum value in another case or with `_` for `-` (`"IEC"`, `"Paper_Product"`) is the
-    // variant it spells: each such value is corrected in turn (a few at most) and the load
-    // retried; anything else is the loader's error as it is.
-    for _ in 0..16 {
-        match windtrain::core::load_value::<T>(t.clone(), &[]) {
-            Ok(c) => return Ok(c),
-            Err(e) => {
-                if !fix_variant_spelling(&mut t, &e) {
-                    return Err(e.into_py_err());
-                }
-            }
-        }
-    }
     windtrain::core::load_value::<T>(t, &[]).py_err()
-}
-
-/// Correct the value an "unknown variant" error is about when it matches exactly one expected
-/// variant up to case and `_`/`-`; whether it did.
-fn fix_variant_spelling(tree: &mut Value, e: &windtrain::core::ConfigError) -> bool {
-    let windtrain::core::ConfigError::Parse { message, .. } = e else {
-        return false;
-    };
-    let Some((path, rest)) = message.split_once(": unknown variant `") else {
-        return false;
-    };
-    // A section that deserialises itself adds its own level: `wind: spectrum`.
-    let path = path.replace(": ", ".");
-    let Some((given, rest)) = rest.split_once('`') else {
-        return false;
-    };
-    let Some((_, expected)) = rest.split_once("expected") else {
-        return false;
-    };
-    let norm = |s: &str| s.to_ascii_lowercase().replace('_', "-");
-    let matches: Vec<&str> = expected
-        .split('`')
-        .skip(1)
-        .step_by(2)
-        .filter(|v| norm(v) == norm(given))
-        .collect();
-    let [variant] = matches[..] else {
-        return false;
-    };
-    let mut node = tree;
-    for seg in path.split('.') {
-        let (key, index) = match seg.split_once('[') {
-            Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
-            None => (seg, None),
-        };
-        if !key.is_empty() {
-            match node.get_mut(key) {
-                Some(n) => node = n,
-                None => return false,
-            }
-        }
-        if let Some(i) = index {
-            match node.get_mut(i) {
-                Some(n) => node = n,
-                None => return false,
-            }
-        }
-    }
-    // The value itself, or the `kind` tag of an internally tagged section.
-    if node.as_str() == Some(given) {
-        *node = Value::String(variant.to_string());
-        return true;
-    }
-    if let Some(k) = node.get_mut("kind")
-        && k.as_str() == Some(given)
-    {
-        *k = Value::String(variant.to_string());
-        return true;
-    }
-    false
 }
 
 /// Keyword arguments as a value tree (empty object when there are none).

@@ -5,6 +5,7 @@ import json
 import os
 import pickle
 import shutil
+import tomllib
 
 import numpy as np
 import pytest
@@ -89,14 +90,36 @@ def test_serde_errors_name_the_field_without_the_dict_prefix():
     assert e.value.field == "wind.grid_ny" and "dict:" not in str(e.value)
 
 
-def test_enum_values_are_read_in_any_case():
-    assert windtrain.WindConfig(spectrum="IEC") == windtrain.WindConfig(spectrum="iec")
-    assert windtrain.WindConfig(coherence="Paper_Davenport").coherence == "paper-davenport"
-    s = windtrain.Scenario.from_dict({"wind": {"turbulence_level": {"kind": "IEC-Class", "class": "B"}}})
+def test_enum_values_are_read_as_the_cli_reads_them():
+    # Issue 24: one rule for both front ends (windtrain_core::config): enum values only in their
+    # documented spelling, the turbulence_class shortcut in any case. The CLI side of the same
+    # table is windtrain-core's file_and_dict_accept_the_same_spellings.
+    for bad in [{"spectrum": "IEC"}, {"coherence": "Paper_Davenport"},
+                {"turbulence_level": {"kind": "IEC-Class", "class": "B"}}]:
+        with pytest.raises(windtrain.ConfigError, match="unknown variant"):
+            windtrain.WindConfig(**bad)
+    assert windtrain.WindConfig(spectrum="iec").spectrum == "iec"
+    s = windtrain.Scenario.from_dict({"wind": {"turbulence_class": "b"}})
     assert s.wind["turbulence_level"] == {"kind": "iec-class", "class": "B"}
-    # Two spellings that differ by more than case are still an error, with the choices.
     with pytest.raises(windtrain.ConfigError, match=r"expected `paper` or `iec`"):
         windtrain.WindConfig(spectrum="iec3")
+
+
+def test_a_toml_file_and_the_same_dict_accept_the_same_spellings(tmp_path):
+    lines = ['spectrum = "iec"', 'spectrum = "IEC"', 'turbulence_class = "c"', 'turbulence_class = "D"',
+             'turbulence_level = {kind = "iec-class", class = "A"}',
+             'turbulence_level = {kind = "Iec_Class", class = "A"}']
+    for line in lines:
+        f = tmp_path / "s.toml"
+        f.write_text(f"[wind]\n{line}\n")
+        d = {"wind": tomllib.loads(f"{line}\n")}
+        got = []
+        for load in (lambda: windtrain.Scenario.from_toml(f), lambda: windtrain.Scenario.from_dict(d)):
+            try:
+                got.append(load().to_dict())
+            except windtrain.ConfigError as e:
+                got.append(("error", e.field))
+        assert got[0] == got[1], line
 
 
 def test_an_unknown_turbine_name_lists_the_built_ins():

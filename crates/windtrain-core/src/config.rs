@@ -7,6 +7,10 @@
 //! wind.hub_height_m=90` on the command line) go through exactly the same deserialisation and
 //! validation as a file.
 //!
+//! One shortcut, the same in every front end ([`expand_shortcuts`]): `turbulence_class = "A"` for
+//! `turbulence_level = {kind = "iec-class", class = "A"}`. Enum values are otherwise read exactly
+//! as written (lower-case kebab, as the docs list them).
+//!
 //! Tagged enums in configurations use the tag key `kind`; when a file gives a different `kind`
 //! than the default, the default's object is replaced rather than merged.
 //!
@@ -268,6 +272,61 @@ fn toml_to_json(v: toml::Value, path: &str) -> Result<Value, ConfigError> {
     })
 }
 
+/// The one shortcut both front ends accept in a configuration: `turbulence_class = "A"` (or
+/// "B", "C", any case) in any table stands for `turbulence_level = {kind = "iec-class", class =
+/// "A"}`, as the CLI's `--turbulence-class`. Applied to what the user wrote (a file's tree, a
+/// Python dict, a `--set`) before it is merged onto the defaults. Nothing else is rewritten: enum
+/// values are the lower-case kebab spellings the docs list, in every front end.
+pub fn expand_shortcuts(tree: &mut Value) -> Result<(), ConfigError> {
+    expand_at(tree, "")
+}
+
+fn expand_at(v: &mut Value, path: &str) -> Result<(), ConfigError> {
+    let at = |k: &str| {
+        if path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match v {
+        Value::Object(m) => {
+            if let Some(c) = m.remove("turbulence_class") {
+                let field = at("turbulence_class");
+                if m.contains_key("turbulence_level") {
+                    return Err(ConfigError::inconsistent(
+                        &[&field, &at("turbulence_level")],
+                        "give turbulence_class or turbulence_level, not both",
+                    ));
+                }
+                m.insert("turbulence_level".into(), iec_class_level(&c, &field)?);
+            }
+            for (k, x) in m.iter_mut() {
+                expand_at(x, &at(k))?;
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter_mut().enumerate() {
+                expand_at(x, &format!("{path}[{i}]"))?;
+            }
+        }
+        _ => {}
+    }
+    Ok(())
+}
+
+/// `{kind = "iec-class", class = "A"}` for a `turbulence_class` value `c` ("A", "b", ...).
+fn iec_class_level(c: &Value, field: &str) -> Result<Value, ConfigError> {
+    match c.as_str().map(str::to_ascii_uppercase).as_deref() {
+        Some(s @ ("A" | "B" | "C")) => Ok(serde_json::json!({"kind": "iec-class", "class": s})),
+        _ => Err(ConfigError::out_of_range(
+            field,
+            c,
+            "\"A\", \"B\" or \"C\" (any case)",
+        )),
+    }
+}
+
 /// Merge `over` into `base`: objects recursively, anything else replaced; an object whose `kind`
 /// tag differs replaces the old one instead of being merged into it.
 pub fn merge(base: &mut Value, over: Value) {
@@ -334,9 +393,16 @@ pub fn apply_override(tree: &mut Value, expr: &str) -> Result<(), ConfigError> {
     // A key that is not in the tree yet is inserted: options that are unset are absent keys (TOML
     // has no null), and a misspelt key is still caught, with its path and the expected keys, by
     // the `deny_unknown_fields` deserialisation that follows.
+    let mut parts: Vec<&str> = path.split('.').collect();
+    let mut new_value = parse_override_value(value, path)?;
+    if parts.last() == Some(&"turbulence_class") {
+        // The shortcut of [`expand_shortcuts`]: the level it stands for replaces the old one.
+        new_value = iec_class_level(&new_value, path)?;
+        if let Some(last) = parts.last_mut() {
+            *last = "turbulence_level";
+        }
+    }
     let mut node = tree;
-    let parts: Vec<&str> = path.split('.').collect();
-    let new_value = parse_override_value(value, path)?;
     for (i, key) in parts.iter().enumerate() {
         if key.is_empty() {
             return Err(ConfigError::Parse {
@@ -435,6 +501,8 @@ where
     T: Serialize + DeserializeOwned + Default + Validate,
 {
     let mut tree = default_tree::<T>()?;
+    let mut base = base;
+    expand_shortcuts(&mut base)?;
     merge(&mut tree, base);
     let mut source = if overrides.is_empty() {
         "defaults".to_string()
@@ -449,6 +517,7 @@ where
         let name = path.display().to_string();
         let mut over = parse_text(&text, ConfigFormat::from_path(path)?, &name)?;
         resolve_paths(&mut over, T::path_fields(), &file_dir(path));
+        expand_shortcuts(&mut over)?;
         // Deserialise the file alone too, so that a misspelt key is reported even where the
         // merge would not reveal it; then merge onto the defaults.
         merge(&mut tree, over);
@@ -457,12 +526,13 @@ where
     load_value_tree(tree, overrides, &source)
 }
 
-/// Load a configuration from an already-parsed value tree (for example a Python dict), merged onto
-/// the defaults, then overrides, then validation.
-pub fn load_value<T>(value: Value, overrides: &[String]) -> Result<T, ConfigError>
+/// Load a configuration from an already-parsed value tree (for example a Python dict), its
+/// [`expand_shortcuts`] expanded, merged onto the defaults, then overrides, then validation.
+pub fn load_value<T>(mut value: Value, overrides: &[String]) -> Result<T, ConfigError>
 where
     T: Serialize + DeserializeOwned + Default + Validate,
 {
+    expand_shortcuts(&mut value)?;
     let mut tree = default_tree::<T>()?;
     merge(&mut tree, value);
     load_value_tree(tree, overrides, "dict")
@@ -473,7 +543,8 @@ pub fn from_str_strict<T>(text: &str, format: ConfigFormat) -> Result<T, ConfigE
 where
     T: Serialize + DeserializeOwned + Default + Validate,
 {
-    let over = parse_text(text, format, "text")?;
+    let mut over = parse_text(text, format, "text")?;
+    expand_shortcuts(&mut over)?;
     let mut tree = default_tree::<T>()?;
     merge(&mut tree, over);
     load_value_tree(tree, &[], "text")
@@ -647,6 +718,115 @@ mod tests {
         let ok =
             json_without_duplicates(r#"{"a": {"k": 1}, "b": {"k": 2}, "c": [{"k": 1}, {"k": 2}]}"#);
         assert!(ok.is_ok());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// A wind-like section for the shortcut tests: a plain enum and a `kind`-tagged one.
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+    #[serde(rename_all = "kebab-case")]
+    enum Spectrum {
+        #[default]
+        Paper,
+        Iec,
+    }
+    #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+    enum Class {
+        A,
+        B,
+        C,
+    }
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+    enum Level {
+        LogLaw { roughness_m: f64 },
+        IecClass { class: Class },
+    }
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+    #[serde(deny_unknown_fields, default)]
+    struct Windish {
+        spectrum: Spectrum,
+        turbulence_level: Level,
+    }
+    impl Default for Windish {
+        fn default() -> Self {
+            Windish {
+                spectrum: Spectrum::Paper,
+                turbulence_level: Level::LogLaw { roughness_m: 0.03 },
+            }
+        }
+    }
+    #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+    #[serde(deny_unknown_fields, default)]
+    struct Top {
+        wind: Windish,
+    }
+    impl Validate for Top {
+        fn validate(&self) -> Result<(), ConfigError> {
+            Ok(())
+        }
+    }
+
+    /// Issue 24: the CLI (a TOML file) and Python (the same content as a dict, through
+    /// `load_value`) accept and refuse the same spellings, with the same result or message. The
+    /// shortcut is read in any case; enum values only as written (the Python-only leniency
+    /// that accepted `"IEC"` is gone).
+    #[test]
+    fn file_and_dict_accept_the_same_spellings() {
+        let dir = std::env::temp_dir().join(format!("wt-core-short-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("s.toml");
+        let cases: &[(&str, bool)] = &[
+            ("turbulence_class = \"A\"", true),
+            ("turbulence_class = \"b\"", true),
+            ("turbulence_class = \"D\"", false),
+            ("turbulence_class = 1", false),
+            (
+                "turbulence_class = \"A\"\nturbulence_level = {kind = \"log-law\", roughness_m = 0.1}",
+                false,
+            ),
+            (
+                "turbulence_level = {kind = \"iec-class\", class = \"C\"}",
+                true,
+            ),
+            (
+                "turbulence_level = {kind = \"IEC-Class\", class = \"C\"}",
+                false,
+            ),
+            ("spectrum = \"iec\"", true),
+            ("spectrum = \"IEC\"", false),
+            ("spectrum = \"Paper\"", false),
+        ];
+        for (line, ok) in cases {
+            let text = format!("[wind]\n{line}\n");
+            std::fs::write(&f, &text).unwrap();
+            let from_file = load::<Top>(Some(&f), &[]);
+            let tree = toml_to_json(toml::from_str::<toml::Value>(&text).unwrap(), "").unwrap();
+            let from_dict = load_value::<Top>(tree, &[]);
+            assert_eq!(from_file.is_ok(), *ok, "{line}: {from_file:?}");
+            match (from_file, from_dict) {
+                (Ok(a), Ok(b)) => assert_eq!(a, b, "{line}"),
+                // The file's name leads a parse error; what follows it is the same text.
+                (Err(a), Err(b)) => {
+                    let (a, b) = (a.to_string(), b.to_string());
+                    let tail = |s: &str| s.rsplit_once(": ").map(|x| x.1.to_string());
+                    assert_eq!(tail(&a), tail(&b), "{line}: {a} / {b}");
+                }
+                (a, b) => panic!("{line}: file {a:?}, dict {b:?}"),
+            }
+        }
+        let c = load::<Top>(None, &["wind.turbulence_class=c".into()]).unwrap();
+        assert_eq!(c.wind.turbulence_level, Level::IecClass { class: Class::C });
+        let e = load::<Top>(None, &["wind.turbulence_class=D".into()]).unwrap_err();
+        assert!(
+            matches!(&e, ConfigError::OutOfRange { field, .. } if field == "wind.turbulence_class"),
+            "{e}"
+        );
+        let e = from_str_strict::<Top>("[wind]\nturbulence_class = \"D\"\n", ConfigFormat::Toml)
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("wind.turbulence_class = \"D\""),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).ok();
     }
 

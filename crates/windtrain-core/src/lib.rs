@@ -27,7 +27,8 @@ pub mod threads;
 pub mod validate;
 
 pub use config::{
-    ConfigFormat, apply_override, from_str_strict, load, load_value, merge, to_string,
+    ConfigFormat, apply_override, expand_shortcuts, from_str_strict, load, load_value, merge,
+    to_string,
 };
 pub use error_kind::{ErrorKind, HasKind};
 pub use inflow::{Inflow, InflowExtent, UniformInflow};
