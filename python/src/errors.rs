@@ -204,7 +204,7 @@ impl IntoPyErr for windtrain::core::ConfigError {
             }
             _ => self.to_string(),
         };
-        config_error(field_of(&self).as_deref(), message)
+        config_error(self.field(), message)
     }
 }
 
@@ -220,67 +220,27 @@ impl IntoPyErr for pythonize::PythonizeError {
     }
 }
 
-/// The field an input error of the wind stage is about.
-fn wind_field(e: &windtrain::wind::WindError) -> Option<String> {
-    use windtrain::wind::WindError as E;
-    match e {
-        E::Config(c) => field_of(c),
-        E::TooLarge { .. } => Some("memory_limit_mib".into()),
-        E::InvalidArgument { argument, .. } => Some(argument.clone()),
-        _ => None,
-    }
-}
-
-/// The field an input error of the rotor stage is about.
-fn aero_field(e: &windtrain::aero::AeroError) -> Option<String> {
-    match e {
-        windtrain::aero::AeroError::Config(c) => field_of(c),
-        _ => None,
-    }
-}
-
-/// The field an input error of the gear stage is about.
-fn gear_field(e: &windtrain::gear::GearError) -> Option<String> {
-    use windtrain::gear::GearError as E;
-    match e {
-        E::Config(c) => field_of(c),
-        E::StepAboveLimit { .. } => Some("step_s".into()),
-        // The driving torque (a torque argument, or the rotor's in a scenario) is the input at
-        // fault when the load-sharing window carries no net load.
-        E::Torque(_) | E::NoLoad { .. } => Some("torque".into()),
-        _ => None,
-    }
-}
-
 impl IntoPyErr for windtrain::wind::WindError {
     fn into_py_err(self) -> PyErr {
-        kind_error(self.kind(), wind_field(&self).as_deref(), self.to_string())
+        kind_error(self.kind(), self.field(), self.to_string())
     }
 }
 
 impl IntoPyErr for windtrain::aero::AeroError {
     fn into_py_err(self) -> PyErr {
-        kind_error(self.kind(), aero_field(&self).as_deref(), self.to_string())
+        kind_error(self.kind(), self.field(), self.to_string())
     }
 }
 
 impl IntoPyErr for windtrain::gear::GearError {
     fn into_py_err(self) -> PyErr {
-        kind_error(self.kind(), gear_field(&self).as_deref(), self.to_string())
+        kind_error(self.kind(), self.field(), self.to_string())
     }
 }
 
 impl IntoPyErr for windtrain::study::StudyError {
     fn into_py_err(self) -> PyErr {
-        use windtrain::study::StudyError as E;
-        let field = match &self {
-            E::Config(c) => field_of(c),
-            E::Wind(e) => wind_field(e),
-            E::Aero(e) => aero_field(e),
-            E::Gear(e) => gear_field(e),
-            _ => None,
-        };
-        kind_error(self.kind(), field.as_deref(), self.to_string())
+        kind_error(self.kind(), self.field(), self.to_string())
     }
 }
 
@@ -334,36 +294,4 @@ pub fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
         Ok(r) => r,
         Err(payload) => Err(panic_error(payload.as_ref())),
     }
-}
-
-/// The dotted field path a configuration error is about, if any.
-pub fn field_of(e: &windtrain::core::ConfigError) -> Option<String> {
-    use windtrain::core::ConfigError as E;
-    match e {
-        E::OutOfRange { field, .. } | E::UnknownField { field, .. } => Some(field.clone()),
-        E::Inconsistent { fields, .. } => Some(fields.clone()),
-        E::Parse { message, .. } => parse_path(message),
-        E::Io { .. } => None,
-    }
-}
-
-/// The field path a serde message starts with (`wind.spectrum: unknown variant ...` ->
-/// `wind.spectrum`; a section that deserialises itself adds its own level: `wind: grid_ny: ...`
-/// -> `wind.grid_ny`), if it starts with one.
-fn parse_path(message: &str) -> Option<String> {
-    let is_path = |p: &str| {
-        !p.is_empty()
-            && p.chars()
-                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']' | '-'))
-    };
-    let mut parts: Vec<&str> = Vec::new();
-    let mut rest = message;
-    while let Some((head, tail)) = rest.split_once(": ") {
-        if !is_path(head) {
-            break;
-        }
-        parts.push(head);
-        rest = tail;
-    }
-    (!parts.is_empty()).then(|| parts.join("."))
 }

@@ -29,8 +29,9 @@ pub fn threads_arg(n_threads: Option<i64>) -> PyResult<Option<usize>> {
             .map_err(|e| config_error(Some("n_threads"), format!("{e} or None"))),
         // The environment's count through the same check (the rule is in core, for both
         // front ends): a bad RAYON_NUM_THREADS / OMP_NUM_THREADS is a ConfigError naming it.
-        None => windtrain::core::threads::from_env()
-            .map_err(|e| config_error(crate::errors::field_of(&e).as_deref(), e.to_string())),
+        None => {
+            windtrain::core::threads::from_env().map_err(|e| config_error(e.field(), e.to_string()))
+        }
     }
 }
 

@@ -110,4 +110,11 @@ impl windtrain_core::HasKind for AeroError {
             AeroError::Cancelled(_) => K::Cancelled,
         }
     }
+
+    fn field(&self) -> Option<&str> {
+        match self {
+            AeroError::Config(c) => c.field(),
+            _ => None,
+        }
+    }
 }

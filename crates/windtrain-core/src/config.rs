@@ -455,18 +455,24 @@ fn from_value<T: DeserializeOwned>(value: Value, source_name: &str) -> Result<T,
             ConfigError::UnknownField { field, hint }
         } else {
             // A section with its own deserialiser (the scenario's stage sections) reports
-            // "field: message"; join it to this path so the field reads `section.field`.
-            let (path, inner) = match inner.split_once(": ") {
-                Some((seg, rest))
-                    if path != "."
-                        && !seg.is_empty()
-                        && seg
-                            .chars()
-                            .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c)) =>
-                {
-                    (format!("{path}.{seg}"), rest.to_string())
-                }
-                _ => (path, inner),
+            // "field: message", at any depth; join each level to this path so the message reads
+            // `section.field: message` and `ConfigError::field` is its head.
+            let mut path = if path == "." { String::new() } else { path };
+            let mut inner = inner;
+            while let Some((seg, rest)) = inner.split_once(": ")
+                && crate::validate::is_field_path(seg)
+            {
+                path = if path.is_empty() {
+                    seg.to_string()
+                } else {
+                    format!("{path}.{seg}")
+                };
+                inner = rest.to_string();
+            }
+            let path = if path.is_empty() {
+                ".".to_string()
+            } else {
+                path
             };
             ConfigError::Parse {
                 source_name: source_name.to_string(),

@@ -26,12 +26,22 @@ pub enum ErrorKind {
 pub trait HasKind {
     /// The kind of this error.
     fn kind(&self) -> ErrorKind;
+
+    /// The dotted path of the input field or argument an input error is about (`wind.grid_ny`,
+    /// `step_s`, `torque`), if it names one; the Python module puts it in `ConfigError.field`.
+    fn field(&self) -> Option<&str> {
+        None
+    }
 }
 
 impl HasKind for ConfigError {
     /// Always [`ErrorKind::Input`]: a configuration file that cannot be read is bad input too.
     fn kind(&self) -> ErrorKind {
         ErrorKind::Input
+    }
+
+    fn field(&self) -> Option<&str> {
+        ConfigError::field(self)
     }
 }
 

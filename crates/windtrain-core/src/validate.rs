@@ -103,6 +103,32 @@ impl ConfigError {
     }
 }
 
+impl ConfigError {
+    /// The dotted path of the field this error is about (`wind.spectrum`; several, comma
+    /// separated, for [`ConfigError::Inconsistent`]), if it names one: a parse error's message
+    /// leads with it (`wind.spectrum: unknown variant ...`).
+    pub fn field(&self) -> Option<&str> {
+        match self {
+            ConfigError::OutOfRange { field, .. } | ConfigError::UnknownField { field, .. } => {
+                Some(field)
+            }
+            ConfigError::Inconsistent { fields, .. } => Some(fields),
+            ConfigError::Parse { message, .. } => message
+                .split_once(": ")
+                .map(|(head, _)| head)
+                .filter(|h| is_field_path(h)),
+            ConfigError::Io { .. } => None,
+        }
+    }
+}
+
+/// Whether `s` reads as a dotted field path (`wind.grid_ny`, `study.sweep[2].value`).
+pub(crate) fn is_field_path(s: &str) -> bool {
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']' | '-'))
+}
+
 /// A configuration that can check itself after loading.
 pub trait Validate {
     /// Check every field; the first problem found is returned with the field's path.
@@ -218,5 +244,41 @@ mod tests {
     fn prefix_is_applied() {
         let e = positive("dt_s", -1.0, "s").unwrap_err().prefixed("wind");
         assert!(e.to_string().starts_with("wind.dt_s = -1"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod field_tests {
+    use super::*;
+
+    /// Issue 24 item 5: the field an error names, for the Python module's `ConfigError.field`
+    /// (it used to be dug out of the message in python/src/errors.rs).
+    #[test]
+    fn the_field_an_error_names() {
+        let parse = |m: &str| ConfigError::Parse {
+            source_name: "a.toml".into(),
+            message: m.into(),
+        };
+        assert_eq!(
+            parse("wind.grid_ny: invalid type: string \"3\"").field(),
+            Some("wind.grid_ny")
+        );
+        assert_eq!(
+            parse("study.sweep[2].value: x").field(),
+            Some("study.sweep[2].value")
+        );
+        assert_eq!(
+            parse("TOML parse error at line 1, column 3: x").field(),
+            None
+        );
+        assert_eq!(parse("missing field `x`").field(), None);
+        assert_eq!(
+            ConfigError::out_of_range("wind.dt_s", 3, "(0, 1]").field(),
+            Some("wind.dt_s")
+        );
+        assert_eq!(
+            ConfigError::inconsistent(&["a", "b"], "x").field(),
+            Some("a, b")
+        );
     }
 }

@@ -150,4 +150,15 @@ impl windtrain_core::HasKind for GearError {
             GearError::Cancelled(_) => K::Cancelled,
         }
     }
+
+    fn field(&self) -> Option<&str> {
+        match self {
+            GearError::Config(c) => c.field(),
+            GearError::StepAboveLimit { .. } => Some("step_s"),
+            // The driving torque (a torque argument, or the rotor's in a scenario) is the input
+            // at fault when the load-sharing window carries no net load.
+            GearError::Torque(_) | GearError::NoLoad { .. } => Some("torque"),
+            _ => None,
+        }
+    }
 }

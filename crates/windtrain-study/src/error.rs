@@ -91,6 +91,16 @@ impl HasKind for StudyError {
             StudyError::Gear(e) => e.kind(),
         }
     }
+
+    fn field(&self) -> Option<&str> {
+        match self {
+            StudyError::Config(c) => c.field(),
+            StudyError::Wind(e) => e.field(),
+            StudyError::Aero(e) => e.field(),
+            StudyError::Gear(e) => e.field(),
+            _ => None,
+        }
+    }
 }
 
 #[cfg(test)]

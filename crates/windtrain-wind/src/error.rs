@@ -89,4 +89,13 @@ impl windtrain_core::HasKind for WindError {
             WindError::Io { .. } => K::Io,
         }
     }
+
+    fn field(&self) -> Option<&str> {
+        match self {
+            WindError::Config(c) => c.field(),
+            WindError::TooLarge { .. } => Some("memory_limit_mib"),
+            WindError::InvalidArgument { argument, .. } => Some(argument),
+            _ => None,
+        }
+    }
 }
