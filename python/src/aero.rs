@@ -247,7 +247,7 @@ impl PyTurbine {
         } else {
             let state = TurbineState {
                 config: me.config.clone(),
-                turbine: TurbineData::of(&me.inner),
+                turbine: me.inner.clone(),
                 overrides: me.overrides.clone(),
             };
             serde_json::to_vec(&state).map_err(|e| config_error(None, e.to_string()))?
@@ -268,10 +268,11 @@ impl PyTurbine {
             let st: TurbineState = serde_json::from_value(v)
                 .map_err(|e| config_error(None, format!("pickle state: {e}")))?;
             windtrain::core::Validate::validate(&st.config).py_err()?;
-            let inner = st.turbine.build().py_err()?;
+            // Validated as a loaded turbine is: a crafted state is an error, not a panic.
+            st.turbine.validate().py_err()?;
             return Ok(PyTurbine {
                 config: st.config,
-                inner,
+                inner: st.turbine,
                 overrides: st.overrides,
             });
         }
@@ -312,185 +313,15 @@ fn is_builtin(kind: &str) -> bool {
     matches!(kind, "paper" | "nrel5mw")
 }
 
-/// The pickle state of a file-based turbine: its configuration, its data, and what the deck
-/// set that the configuration overrides (the deck is not there to read again).
+/// The pickle state of a file-based turbine: its configuration, the turbine in the aero crate's
+/// serde form (every field, the torsional drivetrain included; floats exact through
+/// `float_roundtrip`, which windtrain-aero enables), and what the deck set that the
+/// configuration overrides (the deck is not there to read again).
 #[derive(serde::Serialize, serde::Deserialize)]
 struct TurbineState {
     config: windtrain::aero::TurbineConfig,
-    turbine: TurbineData,
+    turbine: Turbine,
     overrides: Option<Vec<windtrain::aero::DeckOverride>>,
-}
-
-/// Every number of a [`Turbine`], floats as their IEEE bit patterns so the round trip is exact
-/// (JSON text parsing is only best-effort to the last bit).
-#[derive(serde::Serialize, serde::Deserialize)]
-struct TurbineData {
-    name: String,
-    provenance: String,
-    n_blades: usize,
-    /// hub_radius_m, tip_radius_m, hub_height_m, overhang_m, tilt_rad, cone_rad, rho_kg_m3,
-    /// rotor_speed_rpm, pitch_rad.
-    scalars: Vec<u64>,
-    switches: windtrain::aero::BemSwitches,
-    r_m: Vec<u64>,
-    chord_m: Vec<u64>,
-    twist_rad: Vec<u64>,
-    polar_index: Vec<usize>,
-    polars: Vec<PolarData>,
-    /// rotor_inertia_kg_m2, generator_inertia_kg_m2, gearbox_ratio, gearbox_efficiency,
-    /// generator_efficiency, rated_power_w, rated_rotor_speed_rpm.
-    drivetrain: Option<Vec<u64>>,
-}
-
-/// One polar of [`TurbineData`] (angles in rad).
-#[derive(serde::Serialize, serde::Deserialize)]
-struct PolarData {
-    name: String,
-    alpha_rad: Vec<u64>,
-    cl: Vec<u64>,
-    cd: Vec<u64>,
-}
-
-fn bits(v: &[f64]) -> Vec<u64> {
-    v.iter().map(|x| x.to_bits()).collect()
-}
-
-fn floats(v: &[u64]) -> Vec<f64> {
-    v.iter().map(|b| f64::from_bits(*b)).collect()
-}
-
-impl TurbineData {
-    fn of(t: &Turbine) -> Self {
-        TurbineData {
-            name: t.name.clone(),
-            provenance: t.provenance.clone(),
-            n_blades: t.n_blades,
-            scalars: bits(&[
-                t.hub_radius_m,
-                t.tip_radius_m,
-                t.hub_height_m,
-                t.overhang_m,
-                t.tilt_rad,
-                t.cone_rad,
-                t.rho_kg_m3,
-                t.rotor_speed_rpm,
-                t.pitch_rad,
-            ]),
-            switches: t.switches,
-            r_m: bits(&t.blade.r_m),
-            chord_m: bits(&t.blade.chord_m),
-            twist_rad: bits(&t.blade.twist_rad),
-            polar_index: t.blade.polar_index.clone(),
-            polars: t
-                .blade
-                .polars
-                .iter()
-                .map(|p| PolarData {
-                    name: p.name.clone(),
-                    alpha_rad: bits(&p.alpha_rad),
-                    cl: bits(&p.cl),
-                    cd: bits(&p.cd),
-                })
-                .collect(),
-            drivetrain: t.drivetrain.as_ref().map(|d| {
-                bits(&[
-                    d.rotor_inertia_kg_m2,
-                    d.generator_inertia_kg_m2,
-                    d.gearbox_ratio,
-                    d.gearbox_efficiency,
-                    d.generator_efficiency,
-                    d.rated_power_w,
-                    d.rated_rotor_speed_rpm,
-                ])
-            }),
-        }
-    }
-
-    /// The turbine back, validated as a loaded one is (a crafted state is an error, not a
-    /// panic).
-    fn build(self) -> Result<Turbine, windtrain::aero::AeroError> {
-        let bad = |what: &str| {
-            windtrain::aero::AeroError::Config(windtrain::core::ConfigError::inconsistent(
-                &["state"],
-                format!("pickle state of a Turbine: {what}"),
-            ))
-        };
-        let s = floats(&self.scalars);
-        let [
-            hub_radius_m,
-            tip_radius_m,
-            hub_height_m,
-            overhang_m,
-            tilt_rad,
-            cone_rad,
-            rho_kg_m3,
-            rotor_speed_rpm,
-            pitch_rad,
-        ] = s[..]
-        else {
-            return Err(bad("9 scalars expected"));
-        };
-        let drivetrain = match self.drivetrain {
-            None => None,
-            Some(d) => {
-                let [a, b, c, e, f, g, h] = floats(&d)[..] else {
-                    return Err(bad("7 drivetrain values expected"));
-                };
-                Some(windtrain::aero::Drivetrain {
-                    rotor_inertia_kg_m2: a,
-                    generator_inertia_kg_m2: b,
-                    gearbox_ratio: c,
-                    gearbox_efficiency: e,
-                    generator_efficiency: f,
-                    rated_power_w: g,
-                    rated_rotor_speed_rpm: h,
-                    // not pickled: a restored turbine has a rigid shaft and the default
-                    // controller file
-                    torsional_stiffness_n_m_per_rad: None,
-                    torsional_damping_n_m_s_per_rad: 0.0,
-                    generator_dof: true,
-                    controller_file: None,
-                })
-            }
-        };
-        let polars = self
-            .polars
-            .into_iter()
-            .map(|p| {
-                windtrain::aero::Polar::new(
-                    p.name,
-                    floats(&p.alpha_rad),
-                    floats(&p.cl),
-                    floats(&p.cd),
-                )
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        let t = Turbine {
-            name: self.name,
-            provenance: self.provenance,
-            n_blades: self.n_blades,
-            hub_radius_m,
-            tip_radius_m,
-            hub_height_m,
-            overhang_m,
-            tilt_rad,
-            cone_rad,
-            rho_kg_m3,
-            blade: windtrain::aero::Blade {
-                r_m: floats(&self.r_m),
-                chord_m: floats(&self.chord_m),
-                twist_rad: floats(&self.twist_rad),
-                polar_index: self.polar_index,
-                polars,
-            },
-            rotor_speed_rpm,
-            pitch_rad,
-            switches: self.switches,
-            drivetrain,
-        };
-        t.validate()?;
-        Ok(t)
-    }
 }
 
 /// Add this module's classes.

@@ -161,6 +161,20 @@ def test_a_pickled_openfast_turbine_unpickles_without_its_files(root, tmp_path, 
     back = pickle.loads(blob)
     assert repr(back) == repr(t) and back.overrides == overrides
     assert back.config == t.config
+    # Issue 24: the state is windtrain_aero::Turbine's serde form, every field kept bit for bit
+    # (the deck's torsional drivetrain included, which the bindings' own format dropped): the
+    # unpickled turbine pickles to the same bytes.
+    assert pickle.dumps(back) == blob
+    shaft = {"torsional_stiffness_n_m_per_rad": 8.67637e8 / 3, "torsional_damping_n_m_s_per_rad": 6.215e6}
+    deck2 = tmp_path / "deck2"
+    shutil.copytree(root / "data" / "turbines" / "nrel5mw", deck2)
+    t2 = windtrain.Turbine({"kind": str(deck2 / "NREL-5MW.fst"), "drivetrain": shaft})
+    blob2 = pickle.dumps(t2)
+    shutil.rmtree(deck2)
+    state = json.loads(t2.__reduce__()[1][0])
+    kept = state["turbine"]["drivetrain"]
+    assert kept["torsional_stiffness_n_m_per_rad"] == shaft["torsional_stiffness_n_m_per_rad"]
+    assert pickle.dumps(pickle.loads(blob2)) == blob2
     _assert_same_run(t, back, _short_field())
 
 

@@ -6,7 +6,8 @@
 use crate::{AeroError, Polar};
 
 /// Blade elements and their airfoils.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Blade {
     /// Element radius measured along the blade from the rotor apex, m (strictly increasing).
     pub r_m: Vec<f64>,

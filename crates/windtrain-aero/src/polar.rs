@@ -14,8 +14,11 @@ use crate::AeroError;
 /// with two decimals end at +-180.00 exactly; anything shorter is a truncated table).
 const COVERAGE_TOL_RAD: f64 = 0.5 * PI / 180.0;
 
-/// Lift and drag coefficients of one airfoil section against the angle of attack.
-#[derive(Debug, Clone, PartialEq)]
+/// Lift and drag coefficients of one airfoil section against the angle of attack. Serialised as
+/// its four tables (`name`, `alpha_rad`, `cl`, `cd`); read back through [`Polar::new`], so a
+/// crafted table is an error and the lookup accelerator is rebuilt.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "PolarTables", into = "PolarTables")]
 pub struct Polar {
     /// Name of the airfoil (or the file it was read from).
     pub name: String,
@@ -29,6 +32,34 @@ pub struct Polar {
     /// [-pi, pi) (an accelerator for `coefficients`; checked on use, so a table edited through
     /// the public fields is still interpolated correctly, by binary search).
     lookup: Vec<u32>,
+}
+
+/// The serialised form of a [`Polar`]: its tables without the accelerator.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PolarTables {
+    name: String,
+    alpha_rad: Vec<f64>,
+    cl: Vec<f64>,
+    cd: Vec<f64>,
+}
+
+impl From<Polar> for PolarTables {
+    fn from(p: Polar) -> Self {
+        PolarTables {
+            name: p.name,
+            alpha_rad: p.alpha_rad,
+            cl: p.cl,
+            cd: p.cd,
+        }
+    }
+}
+
+impl TryFrom<PolarTables> for Polar {
+    type Error = AeroError;
+    fn try_from(t: PolarTables) -> Result<Self, AeroError> {
+        Polar::new(t.name, t.alpha_rad, t.cl, t.cd)
+    }
 }
 
 /// Number of equal-width angle bins of the lookup accelerator (0.35 deg each).

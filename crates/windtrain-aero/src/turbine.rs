@@ -14,7 +14,12 @@ use windtrain_core::validate::in_range;
 use crate::{AeroError, BemSwitches, Blade, RotorConstants};
 
 /// A horizontal-axis rotor with everything the BEM needs.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Serialised by serde field by field, the drivetrain whole (torsional shaft and controller file
+/// included); [`Turbine::to_json`] and [`Turbine::from_json`] are the one stored form (the
+/// Python module's pickle), exact to the last bit of every float.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Turbine {
     /// Short name (`paper`, `nrel5mw`, or the file name).
     pub name: String,
@@ -251,6 +256,30 @@ pub const MAX_TIP_RADIUS_M: f64 = 500.0;
 pub const MAX_RHO_KG_M3: f64 = 2000.0;
 
 impl Turbine {
+    /// This turbine as JSON bytes, every field (see the type's docs); floats are written in
+    /// their shortest exact form and read back with `float_roundtrip`, so
+    /// `from_json(to_json(t)) == t` bit for bit.
+    pub fn to_json(&self) -> Result<Vec<u8>, AeroError> {
+        serde_json::to_vec(self).map_err(|e| AeroError::Turbine(format!("cannot serialise: {e}")))
+    }
+
+    /// A turbine from the bytes of [`Turbine::to_json`], validated as a loaded turbine is: a
+    /// damaged or crafted state is an error naming the field (or the line and column of the
+    /// text), never a panic.
+    pub fn from_json(bytes: &[u8]) -> Result<Self, AeroError> {
+        let mut de = serde_json::Deserializer::from_slice(bytes);
+        let t: Turbine = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            let (path, inner) = (e.path().to_string(), e.into_inner());
+            AeroError::Parse {
+                file: "turbine state".into(),
+                line: inner.line(),
+                message: format!("{path}: {inner}"),
+            }
+        })?;
+        t.validate()?;
+        Ok(t)
+    }
+
     /// Check every parameter; the message names the offending value.
     pub fn validate(&self) -> Result<(), AeroError> {
         let t = |m: String| Err(AeroError::Turbine(m));
@@ -357,5 +386,59 @@ pub(crate) fn check_pitch(pitch_rad: f64) -> Result<(), AeroError> {
             "pitch = {} deg out of range: allowed [-30, 90] deg",
             pitch_rad.to_degrees()
         )))
+    }
+}
+
+#[cfg(test)]
+mod state_tests {
+    use super::*;
+
+    /// Issue 24 item 3: the stored form keeps every field bit for bit, the torsional drivetrain
+    /// and controller file included (the bindings' own format dropped them), and a damaged state
+    /// is an error that names the field.
+    #[test]
+    fn json_state_round_trips_every_bit() {
+        let mut t = Turbine::nrel5mw().unwrap();
+        // Floats whose decimal text is long: the neighbours of round values and 0.1 + 0.2.
+        for c in &mut t.blade.chord_m {
+            *c = f64::from_bits(c.to_bits() + 1);
+        }
+        t.rho_kg_m3 = 1.2 + f64::EPSILON;
+        t.pitch_rad = 0.1 + 0.2;
+        t.tilt_rad = -0.0;
+        let d = t.drivetrain.as_mut().unwrap();
+        d.torsional_stiffness_n_m_per_rad = Some(867_637_000.0 / 3.0);
+        d.torsional_damping_n_m_s_per_rad = 6_215_000.0 / 7.0;
+        d.generator_dof = false;
+        d.controller_file = Some("DISCON.IN".into());
+        let back = Turbine::from_json(&t.to_json().unwrap()).unwrap();
+        assert_eq!(back, t);
+        let bits = |t: &Turbine| {
+            let mut v: Vec<u64> = [t.rho_kg_m3, t.pitch_rad, t.tilt_rad, t.hub_height_m]
+                .iter()
+                .chain(&t.blade.chord_m)
+                .chain(&t.blade.twist_rad)
+                .chain(t.blade.polars.iter().flat_map(|p| p.cl.iter().chain(&p.cd)))
+                .map(|x| x.to_bits())
+                .collect();
+            let d = t.drivetrain.as_ref().unwrap();
+            v.push(d.torsional_stiffness_n_m_per_rad.unwrap().to_bits());
+            v.push(d.torsional_damping_n_m_s_per_rad.to_bits());
+            v
+        };
+        assert_eq!(bits(&back), bits(&t));
+        assert_eq!(back.to_json().unwrap(), t.to_json().unwrap());
+
+        let mut v: serde_json::Value = serde_json::from_slice(&t.to_json().unwrap()).unwrap();
+        v["blade"]["chord_m"][3] = serde_json::json!("wide");
+        let e = Turbine::from_json(v.to_string().as_bytes())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("blade.chord_m[3]"), "{e}");
+        v["blade"]["chord_m"][3] = serde_json::json!(-1.0);
+        assert!(Turbine::from_json(v.to_string().as_bytes()).is_err());
+        let mut v: serde_json::Value = serde_json::from_slice(&t.to_json().unwrap()).unwrap();
+        v["blade"]["polars"][0]["alpha_rad"] = serde_json::json!([0.0, 1.0]);
+        assert!(Turbine::from_json(v.to_string().as_bytes()).is_err());
     }
 }
