@@ -9,15 +9,16 @@
 //! one written by `RunResult.write` of the same scenario are the same result.
 //!
 //! A writer of one file (`.bts`, `.npz`, `.nc`, a calibrated TOML) does not claim its folder; it
-//! calls [`check_file`], which refuses to replace a file that a recorded result in that folder
-//! lists (unless `overwrite=True`, which also takes the file off that record) and to write into
-//! a folder another live run holds locked.
+//! calls [`check_file`] (core's `check_single_file`, as the CLI's single-file writers do), which
+//! refuses to replace a file that a recorded result in that folder lists (unless
+//! `overwrite=True`, which also takes the file off that record) and to write into a folder
+//! another live run holds locked.
 
 use std::path::{Path, PathBuf};
 
 use pyo3::prelude::*;
 use serde::Serialize;
-use windtrain::core::outdir::{LOCK, MANIFEST, Manifest, scenario_hash};
+use windtrain::core::outdir::scenario_hash;
 use windtrain::core::{HasKind, OutDir, OutDirError};
 
 use crate::errors::{config_error, kind_error};
@@ -50,60 +51,17 @@ pub fn finish_written(dir: OutDir) -> PyResult<()> {
     dir.finish_written().map(drop).map_err(outdir_err)
 }
 
-/// Check that the single file `path` may be written: not a file of a result recorded in its
-/// folder (unless `overwrite`, which takes it off the record), not into a folder another live
-/// run has locked. `what` names the kind being written, for the message.
+/// Check that the single file `path` may be written: the rule of
+/// `windtrain_core::outdir::check_single_file`, the CLI's too. A file of a recorded result is a
+/// `ConfigError` with field `path`, a locked folder one with field `out`.
 pub fn check_file(path: &Path, what: &str, overwrite: bool) -> PyResult<()> {
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let lock = folder.join(LOCK);
-    if let Ok(text) = std::fs::read_to_string(&lock)
-        && let Ok(pid) = text.trim().parse::<u32>()
-        && alive(pid)
-    {
-        return Err(outdir_err(OutDirError::Locked {
-            folder: folder.display().to_string(),
-            pid,
-            lock: lock.display().to_string(),
-        }));
-    }
-    let record = folder.join(MANIFEST);
-    let Ok(text) = std::fs::read_to_string(&record) else {
-        return Ok(());
-    };
-    let Ok(mut m) = serde_json::from_str::<Manifest>(&text) else {
-        return Ok(());
-    };
-    let Some(name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else {
-        return Ok(());
-    };
-    if !m.files.contains(&name) {
-        return Ok(());
-    }
-    if !overwrite {
-        return Err(config_error(
-            Some("path"),
-            format!(
-                "{} holds a {} result of scenario {} and {name} is one of its files; this is a \
-                 {what}: use another file name or overwrite=True",
-                folder.display(),
-                m.kind,
-                m.scenario_hash
-            ),
-        ));
-    }
-    m.files.retain(|f| f != &name);
-    let text = serde_json::to_string_pretty(&m).map_err(|e| config_error(None, e.to_string()))?;
-    windtrain::core::fsio::write_atomic(&record, text.as_bytes())
-        .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: {e}", record.display())))
-}
-
-/// Whether process `pid` exists (Linux `/proc`; elsewhere assumed alive, as the core assumes).
-fn alive(pid: u32) -> bool {
-    let proc = Path::new("/proc");
-    !proc.is_dir() || proc.join(pid.to_string()).exists()
+    windtrain::core::outdir::check_single_file(path, what, overwrite).map_err(|e| {
+        let field = match e {
+            OutDirError::RecordedFile { .. } => "path",
+            _ => "out",
+        };
+        kind_error(e.kind(), Some(field), e.to_string())
+    })
 }
 
 /// `_check_output_file(path, kind, overwrite)`: [`check_file`] for the pure-Python writers

@@ -40,6 +40,10 @@ pub struct Args {
     /// for a HAWC2 folder (u.bin, v.bin, w.bin); other extensions, `.nc` included, are refused.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
+    /// Replace what `--out` would clash with: a HAWC2 folder holding another result, or a file
+    /// that a result recorded in its folder lists (as `overwrite=True` in Python).
+    #[arg(long)]
+    overwrite: bool,
     /// Grid points laterally x vertically, e.g. `32x32` (default 32x32).
     #[arg(long, value_name = "NYxNZ")]
     grid: Option<String>,
@@ -214,6 +218,15 @@ pub fn run(a: Args) -> CliResult {
     // extensions are refused (naming `--out`), never turned into a HAWC2 folder.
     let format = FileFormat::writable_from_path(&a.out)
         .map_err(|e| CliError::input(format!("--out: {e}")))?;
+    // The rule both front ends share (windtrain_core::outdir), checked before the field is
+    // generated: a HAWC2 folder records a `wind` result of the field's configuration (the hash
+    // Python's `WindField.write` records), a single file keeps out of a recorded result.
+    let dir = if format == FileFormat::Hawc2 {
+        Some(crate::study::open_out(&a.out, "wind", &cfg, a.overwrite)?)
+    } else {
+        windtrain_core::outdir::check_single_file(&a.out, "wind field", a.overwrite)?;
+        None
+    };
     let field = a.common.run_with_progress("wind", |p| generate(&cfg, p))?;
     let t_gen = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
@@ -229,6 +242,9 @@ pub fn run(a: Args) -> CliResult {
             )));
         }
     }?;
+    if let Some(dir) = dir {
+        dir.finish(&["u.bin", "v.bin", "w.bin", "windtrain.hawc"])?;
+    }
     let t_write = t1.elapsed().as_secs_f64();
     let r = field.report().clone();
     a.common.warn(&r.warnings);

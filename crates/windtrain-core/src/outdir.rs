@@ -104,6 +104,22 @@ pub enum OutDirError {
         /// Why it is refused.
         reason: String,
     },
+    /// A single file would replace one that a recorded result in its folder lists.
+    #[error(
+        "{folder} holds a {found_kind} result of scenario {found_hash} and {file} is one of its files; this is a {what}: use another file name or --overwrite (overwrite=True in Python)"
+    )]
+    RecordedFile {
+        /// The folder.
+        folder: String,
+        /// Kind found in the manifest.
+        found_kind: String,
+        /// Scenario hash found in the manifest.
+        found_hash: String,
+        /// The file's name.
+        file: String,
+        /// What is being written (`wind field`, `calibrated scenario`).
+        what: String,
+    },
     /// The folder cannot be created, read or written.
     #[error("{path}: {message}")]
     Io {
@@ -119,7 +135,8 @@ impl crate::HasKind for OutDirError {
         match self {
             OutDirError::Mismatch { .. }
             | OutDirError::Locked { .. }
-            | OutDirError::UnsafeEntry { .. } => crate::ErrorKind::Input,
+            | OutDirError::UnsafeEntry { .. }
+            | OutDirError::RecordedFile { .. } => crate::ErrorKind::Input,
             OutDirError::Io { .. } => crate::ErrorKind::Io,
         }
     }
@@ -142,6 +159,59 @@ pub fn scenario_hash(value: &serde_json::Value) -> String {
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
     format!("{h:016x}")
+}
+
+/// Check that the single file `path` (a `.bts`, a rotor table, a calibrated scenario) may be
+/// written, by the rule both front ends share: a writer of one file does not claim its folder,
+/// but it refuses to write into a folder another live run holds locked
+/// ([`OutDirError::Locked`]) and to replace a file that a result recorded in the folder lists
+/// ([`OutDirError::RecordedFile`]) unless `overwrite`, which takes the file off that record (so
+/// that result's next run does not remove it as stale). `what` names what is being written, for
+/// the message. A missing or unreadable record claims nothing.
+pub fn check_single_file(path: &Path, what: &str, overwrite: bool) -> Result<(), OutDirError> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let lock = folder.join(LOCK);
+    if let Ok(text) = std::fs::read_to_string(&lock)
+        && let Ok(pid) = text.trim().parse::<u32>()
+        && crate::fsio::process_alive(pid)
+    {
+        return Err(OutDirError::Locked {
+            folder: folder.display().to_string(),
+            pid,
+            lock: lock.display().to_string(),
+        });
+    }
+    let record = folder.join(MANIFEST);
+    let Some(mut m) = std::fs::read_to_string(&record)
+        .ok()
+        .and_then(|t| serde_json::from_str::<Manifest>(&t).ok())
+    else {
+        return Ok(());
+    };
+    let Some(name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+        return Ok(());
+    };
+    if !m.files.contains(&name) {
+        return Ok(());
+    }
+    if !overwrite {
+        return Err(OutDirError::RecordedFile {
+            folder: folder.display().to_string(),
+            found_kind: m.kind,
+            found_hash: m.scenario_hash,
+            file: name,
+            what: what.to_string(),
+        });
+    }
+    m.files.retain(|f| f != &name);
+    let text = serde_json::to_string_pretty(&m).map_err(|e| OutDirError::Io {
+        path: record.display().to_string(),
+        message: e.to_string(),
+    })?;
+    crate::fsio::write_atomic(&record, text.as_bytes()).map_err(|e| io_err(&record, e))
 }
 
 /// An output folder opened for writing: locked until dropped.
@@ -543,6 +613,41 @@ mod tests {
         let m = read_manifest(&d).unwrap().unwrap();
         assert_eq!((m.kind.as_str(), m.complete), ("run", true));
         assert_eq!(m.files, vec!["gear.csv".to_string()]);
+    }
+
+    /// Issue 24 item 2: the single-file rule both front ends call. A file a recorded result
+    /// lists is refused (naming folder, kind and file) unless overwrite, which takes it off the
+    /// record so that result's next finish does not remove it; other names, a folder without a
+    /// record and an unreadable record pass; a live lock refuses, a dead one does not.
+    #[test]
+    fn a_single_file_keeps_out_of_a_recorded_result() {
+        let d = scratch("single");
+        let o = OutDir::open(&d, "run", "aaaa", false).unwrap();
+        std::fs::write(d.join("wind.bts"), "x").unwrap();
+        o.finish(&["wind.bts"]).unwrap();
+        let e = check_single_file(&d.join("wind.bts"), "wind field", false).unwrap_err();
+        let s = e.to_string();
+        assert!(
+            matches!(e, OutDirError::RecordedFile { .. })
+                && s.contains("holds a run result of scenario aaaa")
+                && s.contains("wind.bts is one of its files")
+                && s.contains("this is a wind field"),
+            "{s}"
+        );
+        assert_eq!(crate::HasKind::kind(&e), crate::ErrorKind::Input);
+        check_single_file(&d.join("other.bts"), "wind field", false).unwrap();
+        check_single_file(&d.join("wind.bts"), "wind field", true).unwrap();
+        let m = read_manifest(&d).unwrap().unwrap();
+        assert!(m.files.is_empty(), "{m:?}");
+        check_single_file(&d.join("wind.bts"), "wind field", false).unwrap();
+        std::fs::write(d.join(LOCK), std::process::id().to_string()).unwrap();
+        let e = check_single_file(&d.join("x.npz"), "wind field", false).unwrap_err();
+        assert!(matches!(e, OutDirError::Locked { .. }), "{e}");
+        std::fs::write(d.join(LOCK), "4294967294").unwrap();
+        check_single_file(&d.join("x.npz"), "wind field", false).unwrap();
+        std::fs::write(d.join(MANIFEST), "not json").unwrap();
+        check_single_file(&d.join("wind.bts"), "wind field", false).unwrap();
+        std::fs::remove_dir_all(&d).ok();
     }
 
     #[test]

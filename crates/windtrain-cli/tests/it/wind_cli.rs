@@ -126,3 +126,65 @@ fn wind_out_format_follows_the_one_table() {
     }
     assert_eq!(windtrain_wind::hawc2_complete_seed(&p).unwrap(), Some(5));
 }
+
+/// Issue 24 item 2: `windtrain wind` keeps the Python module's folder rule
+/// (`windtrain_core::outdir`): a single file that a recorded result lists is refused (exit 2,
+/// one line, the file untouched) unless `--overwrite`, and a HAWC2 folder records a `wind`
+/// result, so another field's folder is refused there too. Before, the CLI wrote over both.
+#[test]
+fn wind_out_keeps_the_folder_rule_of_both_front_ends() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let o = windtrain_core::OutDir::open(d, "run", "aaaa", false).unwrap();
+    std::fs::write(d.join("wind.bts"), "x").unwrap();
+    o.finish(&["wind.bts"]).unwrap();
+    let wind = |out: &std::path::Path, extra: &[&str]| {
+        windtrain()
+            .args(["wind", "--out"])
+            .arg(out)
+            .args(["--grid", "4x3", "--duration-s", "2"])
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    let out = wind(&d.join("wind.bts"), &[]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("wind.bts is one of its files"), "{err}");
+    assert_eq!(std::fs::read(d.join("wind.bts")).unwrap(), b"x");
+    let out = wind(&d.join("wind.bts"), &["--overwrite"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    windtrain_wind::read_bts(&d.join("wind.bts")).unwrap();
+    let manifest = |p: &std::path::Path| -> serde_json::Value {
+        serde_json::from_slice(&std::fs::read(p.join(".windtrain-output.json")).unwrap()).unwrap()
+    };
+    assert_eq!(manifest(d)["files"], serde_json::json!([]));
+
+    let h2 = d.join("h2");
+    let out = wind(&h2, &["--seed", "5"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let m = manifest(&h2);
+    assert_eq!(m["kind"], "wind");
+    assert_eq!(m["complete"], true);
+    let out = wind(&h2, &["--seed", "6"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("holds a wind result"), "{err}");
+    assert_eq!(windtrain_wind::hawc2_complete_seed(&h2).unwrap(), Some(5));
+    let out = wind(&h2, &["--seed", "6", "--overwrite"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(windtrain_wind::hawc2_complete_seed(&h2).unwrap(), Some(6));
+}
