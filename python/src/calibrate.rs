@@ -2,9 +2,9 @@
 //! `windtrain_study::calibrate`), as a dict the Python layer wraps in `CalibrationResult`.
 
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTuple};
+use pyo3::types::PyDict;
 use windtrain::study::calibrate::{
-    CalibrationSpec, FreeParameter, Scale, Target, calibrate as run_calibration, calibrated_toml,
+    CalibrationSpec, FreeParameter, Target, calibrate as run_calibration, calibrated_toml,
     paper_table3_conditions, write_calibrated,
 };
 
@@ -12,87 +12,6 @@ use crate::PyScenario;
 use crate::convert::{arr1, arr2, to_py};
 use crate::errors::{PyResultExt, argument_error, config_error};
 use crate::runner;
-
-/// One free parameter from `(lower, upper)`, `(lower, upper, start)` or a dict with keys
-/// `lower`, `upper`, optional `start` and `scale` ("auto", "linear", "log").
-fn free_from(path: &str, v: &Bound<'_, PyAny>) -> PyResult<FreeParameter> {
-    let what = format!("free[{path:?}]");
-    let bad = || {
-        config_error(
-            Some(&what),
-            format!(
-                "{what}: expected (lower, upper), (lower, upper, start) or a dict with lower, upper, start, scale"
-            ),
-        )
-    };
-    if let Ok(d) = v.cast::<PyDict>() {
-        for k in d.keys() {
-            let k: String = k.extract()?;
-            if !["lower", "upper", "start", "scale"].contains(&k.as_str()) {
-                return Err(config_error(
-                    Some(&format!("{what}.{k}")),
-                    format!("{what}.{k}: unknown key (expected lower, upper, start, scale)"),
-                ));
-            }
-        }
-        let get = |k: &str| -> PyResult<Option<f64>> {
-            match d.get_item(k)? {
-                Some(x) => Ok(Some(x.extract().map_err(|_| {
-                    config_error(
-                        Some(&format!("{what}.{k}")),
-                        format!("{what}.{k} must be a number"),
-                    )
-                })?)),
-                None => Ok(None),
-            }
-        };
-        let scale = match d.get_item("scale")? {
-            None => Scale::Auto,
-            Some(s) => match s.extract::<String>()?.as_str() {
-                "auto" => Scale::Auto,
-                "linear" => Scale::Linear,
-                "log" => Scale::Log,
-                other => {
-                    return Err(config_error(
-                        Some(&format!("{what}.scale")),
-                        format!("{what}.scale: `{other}` is not auto, linear or log"),
-                    ));
-                }
-            },
-        };
-        return Ok(FreeParameter {
-            path: path.to_string(),
-            lower: get("lower")?.ok_or_else(bad)?,
-            upper: get("upper")?.ok_or_else(bad)?,
-            start: get("start")?,
-            scale,
-        });
-    }
-    let items: Vec<f64> = if let Ok(t) = v.cast::<PyTuple>() {
-        t.extract().map_err(|_| bad())?
-    } else if let Ok(l) = v.cast::<PyList>() {
-        l.extract().map_err(|_| bad())?
-    } else {
-        return Err(bad());
-    };
-    match items.as_slice() {
-        [lo, hi] => Ok(FreeParameter {
-            path: path.into(),
-            lower: *lo,
-            upper: *hi,
-            start: None,
-            scale: Scale::Auto,
-        }),
-        [lo, hi, st] => Ok(FreeParameter {
-            path: path.into(),
-            lower: *lo,
-            upper: *hi,
-            start: Some(*st),
-            scale: Scale::Auto,
-        }),
-        _ => Err(bad()),
-    }
-}
 
 /// Calibrate a scenario to target load-sharing values; a dict (see `windtrain.calibrate`).
 #[pyfunction]
@@ -140,7 +59,10 @@ pub fn calibrate<'py>(
         let path: String = k
             .extract()
             .map_err(|_| config_error(Some("free"), "free: keys must be field paths"))?;
-        spec.free.push(free_from(&path, &v)?);
+        // The study crate's one reading of the bounds (serde; its errors name the key and value).
+        let bounds = crate::config::bounded_value(&v, &format!("free[{path:?}]"))?;
+        spec.free
+            .push(FreeParameter::from_bounds(&path, bounds).py_err()?);
     }
     if paper_table3 {
         spec.conditions.extend(paper_table3_conditions(&base));

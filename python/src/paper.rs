@@ -77,32 +77,15 @@ fn effects_arg(effects: &Bound<'_, PyAny>) -> PyResult<Effects> {
     if let Ok(t) = effects.extract::<(bool, bool, bool)>() {
         return Ok(t.into());
     }
-    match effects.extract::<std::collections::BTreeMap<String, bool>>() {
-        Ok(m) => {
-            let mut e = Effects::NONE;
-            for (k, on) in m {
-                match k.as_str() {
-                    "turbulence" => e.turbulence = on,
-                    "tower_shadow" => e.tower_shadow = on,
-                    "wind_shear" => e.wind_shear = on,
-                    other => {
-                        return Err(crate::errors::config_error(
-                            Some("effects"),
-                            format!(
-                                "effects: {other:?} is not one of 'turbulence', \
-                                 'tower_shadow', 'wind_shear'"
-                            ),
-                        ));
-                    }
-                }
-            }
-            Ok(e)
-        }
-        Err(_) => Err(pyo3::exceptions::PyTypeError::new_err(
-            "effects: expected a (turbulence, shear, shadow) tuple of bools or a dict with \
-             the keys 'turbulence', 'tower_shadow', 'wind_shear'",
-        )),
+    if effects.is_instance_of::<pyo3::types::PyDict>() {
+        // The study crate's reading (serde, as a configuration: unknown keys named).
+        let v = crate::config::bounded_value(effects, "effects")?;
+        return Effects::from_value(v).py_err();
     }
+    Err(pyo3::exceptions::PyTypeError::new_err(
+        "effects: expected a (turbulence, shear, shadow) tuple of bools or a dict with \
+         the keys 'turbulence', 'tower_shadow', 'wind_shear'",
+    ))
 }
 
 /// Tables 3-4: one run per value of `parameter` with the effects (turbulence, shear, shadow).

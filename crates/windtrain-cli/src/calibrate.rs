@@ -10,7 +10,7 @@
 use std::path::PathBuf;
 
 use windtrain_study::calibrate::{
-    Calibration, CalibrationSpec, FreeParameter, Scale, Target, calibrate, paper_table3_conditions,
+    Calibration, CalibrationSpec, FreeParameter, Target, calibrate, paper_table3_conditions,
     read_spec, write_calibrated,
 };
 
@@ -48,6 +48,9 @@ pub struct Args {
     /// Write the calibrated scenario (TOML, with a header of targets, fit and residuals) here.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// Replace `--out` even when a result recorded in its folder lists it.
+    #[arg(long)]
+    overwrite: bool,
     /// Exit with code 1 when the targets cannot be met within the bounds (the result is still
     /// printed and written).
     #[arg(long)]
@@ -71,44 +74,10 @@ fn parse_target(s: &str) -> Result<Target, CliError> {
     })
 }
 
-/// Parse `PATH=LO..HI[@START][:log|:linear]`.
+/// Parse `PATH=LO..HI[@START][:log|:linear]` (the grammar is the study crate's `FromStr`).
 fn parse_free(s: &str) -> Result<FreeParameter, CliError> {
-    let bad = |why: &str| CliError::input(format!("--free {s}: {why}"));
-    let (path, rest) = s
-        .split_once('=')
-        .ok_or_else(|| bad("expected PATH=LOWER..UPPER"))?;
-    let (rest, scale) = match rest.rsplit_once(':') {
-        Some((r, "log")) => (r, Scale::Log),
-        Some((r, "linear")) => (r, Scale::Linear),
-        Some((_, other)) => return Err(bad(&format!("unknown scale `{other}` (log or linear)"))),
-        None => (rest, Scale::Auto),
-    };
-    let (range, start) = match rest.split_once('@') {
-        Some((r, st)) => (
-            r,
-            Some(
-                st.trim()
-                    .parse::<f64>()
-                    .map_err(|_| bad("START is not a number"))?,
-            ),
-        ),
-        None => (rest, None),
-    };
-    let (lo, hi) = range
-        .split_once("..")
-        .ok_or_else(|| bad("expected LOWER..UPPER"))?;
-    let num = |t: &str, what: &str| {
-        t.trim()
-            .parse::<f64>()
-            .map_err(|_| bad(&format!("{what} `{}` is not a number", t.trim())))
-    };
-    Ok(FreeParameter {
-        path: path.trim().to_string(),
-        lower: num(lo, "LOWER")?,
-        upper: num(hi, "UPPER")?,
-        start,
-        scale,
-    })
+    s.parse::<FreeParameter>()
+        .map_err(|e| CliError::input(format!("--free {e}")))
 }
 
 /// Text summary of a calibration.
@@ -187,6 +156,10 @@ pub fn run(a: Args) -> CliResult {
         |p| p.display().to_string(),
     );
     windtrain_study::calibrate::check_spec_lists(&spec, &source)?;
+    if let Some(out) = &a.out {
+        // Before the fit: the single-file rule both front ends share.
+        windtrain_core::outdir::check_single_file(out, "calibrated scenario", a.overwrite)?;
+    }
     let c = a
         .common
         .run_with_progress("calibrate", |p| calibrate(&base, &spec, p))?;
@@ -247,6 +220,7 @@ pub fn run(a: Args) -> CliResult {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use windtrain_study::calibrate::Scale;
 
     #[test]
     fn free_and_target_grammar() {

@@ -19,6 +19,20 @@ pub struct Effects {
     pub wind_shear: bool,
 }
 
+/// No effect ([`Effects::NONE`]): what a table that leaves a switch out means for it.
+impl Default for Effects {
+    fn default() -> Self {
+        Effects::NONE
+    }
+}
+
+impl windtrain_core::Validate for Effects {
+    /// Any combination of the three switches is a valid case.
+    fn validate(&self) -> Result<(), windtrain_core::ConfigError> {
+        Ok(())
+    }
+}
+
 impl Effects {
     /// All three effects: the paper's "turbulent" run.
     pub const ALL: Effects = Effects {
@@ -42,6 +56,13 @@ impl Effects {
         tower_shadow: true,
         ..Effects::SHEAR
     };
+
+    /// The switches given as a table (`{turbulence = true}`, a Python dict): read as a
+    /// configuration is, onto [`Effects::NONE`] (a key left out is off), unknown keys and
+    /// non-booleans refused with the key named (`effects.shear`).
+    pub fn from_value(v: serde_json::Value) -> Result<Effects, windtrain_core::ConfigError> {
+        windtrain_core::load_value::<Effects>(v, &[]).map_err(|e| e.prefixed("effects"))
+    }
 
     /// `base` with these effect switches set.
     pub fn apply(self, base: &Scenario) -> Scenario {
@@ -170,3 +191,33 @@ pub const TABLE4: PaperTable = PaperTable {
     ],
     values: tower_top_radii_m,
 };
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    /// Issue 24 item 4: the table form of the switches, read as a configuration (it was a
+    /// key-by-key parser in the Python bindings).
+    #[test]
+    fn effects_from_a_table() {
+        use super::Effects;
+        let e = Effects::from_value(serde_json::json!({"turbulence": true})).unwrap();
+        assert_eq!(
+            e,
+            Effects {
+                turbulence: true,
+                ..Effects::NONE
+            }
+        );
+        let all = serde_json::json!({"turbulence": true, "tower_shadow": true, "wind_shear": true});
+        assert_eq!(Effects::from_value(all).unwrap(), Effects::ALL);
+        let e = Effects::from_value(serde_json::json!({"shear": true})).unwrap_err();
+        assert_eq!(e.field(), Some("effects.shear"));
+        assert!(e.to_string().contains("wind_shear"), "{e}");
+        let e = Effects::from_value(serde_json::json!({"turbulence": "yes"})).unwrap_err();
+        assert!(
+            e.to_string().contains("turbulence") && e.to_string().contains("yes"),
+            "{e}"
+        );
+    }
+}

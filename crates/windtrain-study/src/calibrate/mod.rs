@@ -139,6 +139,111 @@ pub struct FreeParameter {
     pub scale: Scale,
 }
 
+/// `PATH=LOWER..UPPER[@START][:log|:linear]` (the command line's `--free`), e.g.
+/// `gearbox.te_ring_planet_m[0]=0..1e-4@2e-5:linear`. The error names the text and what is
+/// wrong with it (`UPPER `` is not a number`).
+impl std::str::FromStr for FreeParameter {
+    type Err = ConfigError;
+
+    fn from_str(s: &str) -> Result<Self, ConfigError> {
+        let bad = |why: String| ConfigError::Parse {
+            source_name: s.to_string(),
+            message: why,
+        };
+        let (path, rest) = s
+            .split_once('=')
+            .ok_or_else(|| bad("expected PATH=LOWER..UPPER".into()))?;
+        let (rest, scale) = match rest.rsplit_once(':') {
+            Some((r, "log")) => (r, Scale::Log),
+            Some((r, "linear")) => (r, Scale::Linear),
+            Some((_, other)) => {
+                return Err(bad(format!("unknown scale `{other}` (log or linear)")));
+            }
+            None => (rest, Scale::Auto),
+        };
+        let num = |t: &str, what: &str| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| bad(format!("{what} `{}` is not a number", t.trim())))
+        };
+        let (range, start) = match rest.split_once('@') {
+            Some((r, st)) => (r, Some(num(st, "START")?)),
+            None => (rest, None),
+        };
+        let (lo, hi) = range
+            .split_once("..")
+            .ok_or_else(|| bad("expected LOWER..UPPER".into()))?;
+        Ok(FreeParameter {
+            path: path.trim().to_string(),
+            lower: num(lo, "LOWER")?,
+            upper: num(hi, "UPPER")?,
+            start,
+            scale,
+        })
+    }
+}
+
+/// The bounds of one free parameter without its path: the table form of
+/// [`FreeParameter::from_bounds`].
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Bounds {
+    lower: f64,
+    upper: f64,
+    #[serde(default)]
+    start: Option<f64>,
+    #[serde(default)]
+    scale: Scale,
+}
+
+impl FreeParameter {
+    /// The free parameter `path` with its bounds given as a value tree (the Python module's
+    /// `free={path: bounds}`): `[lower, upper]`, `[lower, upper, start]`, or a table with
+    /// `lower`, `upper` and optional `start` and `scale` (`"auto"`, `"linear"`, `"log"`), read
+    /// by serde (unknown keys refused). An error names `free["PATH"]`, the key and the value.
+    pub fn from_bounds(path: &str, bounds: Value) -> Result<Self, ConfigError> {
+        let what = format!("free[{path:?}]");
+        let table = match bounds {
+            Value::Array(a) if a.len() == 2 || a.len() == 3 => {
+                let mut m = serde_json::Map::new();
+                for (k, v) in ["lower", "upper", "start"].into_iter().zip(a) {
+                    m.insert(k.to_string(), v);
+                }
+                Value::Object(m)
+            }
+            t @ Value::Object(_) => t,
+            other => {
+                return Err(ConfigError::Parse {
+                    source_name: what,
+                    message: format!(
+                        "expected [lower, upper], [lower, upper, start] or a table of lower, \
+                         upper, start, scale, not {other}"
+                    ),
+                });
+            }
+        };
+        let b: Bounds = serde_path_to_error::deserialize(table).map_err(|e| {
+            let at = e.path().to_string();
+            let message = e.into_inner().to_string();
+            ConfigError::Parse {
+                source_name: if at == "." {
+                    what.clone()
+                } else {
+                    format!("{what}.{at}")
+                },
+                message,
+            }
+        })?;
+        Ok(FreeParameter {
+            path: path.to_string(),
+            lower: b.lower,
+            upper: b.upper,
+            start: b.start,
+            scale: b.scale,
+        })
+    }
+}
+
 /// What to calibrate: targets, free parameters, the conditions of the target runs and the
 /// iteration settings (the `[calibration]`-style file `windtrain calibrate --spec` reads).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -889,6 +994,69 @@ pub fn value_map(c: &Calibration) -> HashMap<String, f64> {
 mod tests {
     #![allow(clippy::unwrap_used)]
     use super::*;
+
+    /// Issue 24 item 4: the command-line grammar and the table form are the study crate's, and
+    /// their errors name the text, key and value (they were parsed in the CLI and the bindings).
+    #[test]
+    fn free_parameter_grammar_and_bounds() {
+        use super::{FreeParameter, Scale};
+        let f: FreeParameter = "gearbox.te_ring_planet_m[0]=0..1e-4@2e-5:linear"
+            .parse()
+            .unwrap();
+        assert_eq!(
+            (f.path.as_str(), f.lower, f.upper, f.start, f.scale),
+            (
+                "gearbox.te_ring_planet_m[0]",
+                0.0,
+                1e-4,
+                Some(2e-5),
+                Scale::Linear
+            )
+        );
+        let e = "gearbox.x=1.."
+            .parse::<FreeParameter>()
+            .unwrap_err()
+            .to_string();
+        assert_eq!(e, "gearbox.x=1..: UPPER `` is not a number");
+        let e = "gearbox.x=1..2:cubic"
+            .parse::<FreeParameter>()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown scale `cubic`"), "{e}");
+        let g = FreeParameter::from_bounds(
+            "gearbox.te_ring_planet_m[0]",
+            serde_json::json!({"lower": 0.0, "upper": 1e-4, "start": 2e-5, "scale": "linear"}),
+        )
+        .unwrap();
+        assert_eq!(g, f);
+        let t = FreeParameter::from_bounds("a.b", serde_json::json!([1.0, 2.0, 1.5])).unwrap();
+        assert_eq!(
+            (t.lower, t.upper, t.start, t.scale),
+            (1.0, 2.0, Some(1.5), Scale::Auto)
+        );
+        let e = FreeParameter::from_bounds("a.b", serde_json::json!({"lower": 1, "uper": 2}))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("free[\"a.b\"]") && e.contains("unknown field `uper`"),
+            "{e}"
+        );
+        let e = FreeParameter::from_bounds("a.b", serde_json::json!({"lower": "x", "upper": 2}))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("free[\"a.b\"].lower") && e.contains("\"x\""),
+            "{e}"
+        );
+        let e = FreeParameter::from_bounds(
+            "a.b",
+            serde_json::json!({"lower": 1, "upper": 2, "scale": "cubic"}),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains(".scale") && e.contains("cubic"), "{e}");
+        assert!(FreeParameter::from_bounds("a.b", serde_json::json!([1.0])).is_err());
+    }
 
     /// The reliability review's CB-spec-T30: `paper-calibration.toml` cut after 300 bytes (its
     /// header comments) reads as the default spec, which has no target; the message names the
