@@ -372,7 +372,7 @@ pub fn _write_gear_simulate<'py>(
         }
     };
     let job = GearSimulation::prepare(cfg, torque).py_err()?;
-    warn_all(py, &job.warnings)?;
+    crate::warn::warn_user(py, &job.warnings)?;
     let threads = runner::threads_arg(n_threads)?;
     let done = runner::run(py, "gear simulate", threads, progress, |p| {
         job.run_to_folder(&out, overwrite, p)

@@ -118,6 +118,9 @@ struct TableArgs {
     /// Output file (ROSCO Cp_Ct_Cq.txt format).
     #[arg(long, value_name = "FILE", default_value = "Cp_Ct_Cq.txt")]
     out: PathBuf,
+    /// Replace a file that a result recorded in its folder lists (as `overwrite=True` in Python).
+    #[arg(long)]
+    overwrite: bool,
     #[command(flatten)]
     common: Common,
 }
@@ -348,6 +351,8 @@ fn run_table(a: TableArgs) -> CliResult {
         a.pitch_max_deg,
         a.pitch_n,
     )?;
+    // The rule both front ends share (windtrain_core::outdir), before the table is computed.
+    windtrain_core::outdir::check_single_file(&a.out, "rotor table", a.overwrite)?;
     let tsr = linspace(a.tsr_min, a.tsr_max, a.tsr_n);
     let pitch = linspace(a.pitch_min_deg, a.pitch_max_deg, a.pitch_n);
     // performance_table checks the wind speed, every TSR and every pitch (named), bounds the

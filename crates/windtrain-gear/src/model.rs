@@ -611,8 +611,20 @@ impl MeshStiffnesses {
         let paper = MeshStiffnesses::new(&GearboxConfig::default());
         let mut warnings = Vec::new();
         for (name, k, kiso, paper_k, paper_kiso) in [
-            ("sun_planet_mesh_n_per_m", self.k_sp, self.k_iso_sp, paper.k_sp, paper.k_iso_sp),
-            ("ring_planet_mesh_n_per_m", self.k_rp, self.k_iso_rp, paper.k_rp, paper.k_iso_rp),
+            (
+                "sun_planet_mesh_n_per_m",
+                self.k_sp,
+                self.k_iso_sp,
+                paper.k_sp,
+                paper.k_iso_sp,
+            ),
+            (
+                "ring_planet_mesh_n_per_m",
+                self.k_rp,
+                self.k_iso_rp,
+                paper.k_rp,
+                paper.k_iso_rp,
+            ),
         ] {
             let r = k / kiso;
             let papers_own = k == paper_k && kiso == paper_kiso;

@@ -293,3 +293,43 @@ fn aero_runs_the_published_deck_variable_speed_with_nothing_typed_in() {
         "{names}"
     );
 }
+
+/// `rotor table --out` keeps the single-file rule both front ends share (windtrain_core::outdir):
+/// a file that a recorded result lists is refused, untouched, unless `--overwrite`.
+#[test]
+fn rotor_table_out_keeps_out_of_a_recorded_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let o = windtrain_core::OutDir::open(d, "run", "aaaa", false).unwrap();
+    std::fs::write(d.join("Cp_Ct_Cq.txt"), "x").unwrap();
+    o.finish(&["Cp_Ct_Cq.txt"]).unwrap();
+    let table = |extra: &[&str]| {
+        windtrain()
+            .args([
+                "rotor",
+                "table",
+                "--tsr-n",
+                "2",
+                "--pitch-n",
+                "2",
+                "--quiet",
+            ])
+            .args(extra)
+            .arg("--out")
+            .arg(d.join("Cp_Ct_Cq.txt"))
+            .output()
+            .unwrap()
+    };
+    let out = table(&[]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("Cp_Ct_Cq.txt is one of its files"), "{err}");
+    assert_eq!(std::fs::read(d.join("Cp_Ct_Cq.txt")).unwrap(), b"x");
+    let out = table(&["--overwrite"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_ne!(std::fs::read(d.join("Cp_Ct_Cq.txt")).unwrap(), b"x");
+}
