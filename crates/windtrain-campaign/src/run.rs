@@ -352,7 +352,7 @@ fn series_channel(name: &str) -> bool {
 }
 
 /// A case's time series (`DIR/series/<id>.outb` when the campaign keeps them): the rotor
-/// table's channels of [`series_channel`] (units as in `aero.csv`: N m, N, W, m/s, and the
+/// table's channels of `series_channel` (units as in `aero.csv`: N m, N, W, m/s, and the
 /// OpenFAST rpm, deg, kN m, kW) linearly interpolated onto the gear stage's output samples, then
 /// `CarrierTq` (N m, the torque the case's DELs and LDD use) and the mesh forces `Fsp{i}_{L,R}`
 /// and `Frp{i}_{L,R}` (N), on the gear's clock (from 0 s, the whole record with its transient).

@@ -10,7 +10,7 @@ pub const CALIBRATE_TITLE: &str = "Calibrated scenario (windtrain calibrate)";
 
 /// The calibrated scenario as TOML, opened by a comment block with the title, the targets, the
 /// conditions, the fitted values, the residuals and the uniqueness verdict
-/// ([`calibration_lines`]).
+/// (`calibration_lines`).
 pub fn calibrated_toml(c: &Calibration, title: &str) -> Result<String, StudyError> {
     let mut h = String::new();
     let written = format!(
