@@ -18,6 +18,8 @@ struct ForceRecorder {
     time_s: Vec<f64>,
     force: Vec<f64>,
     meshes: usize,
+    /// The run was exact: its maximum of eq. 40 is refined between the (coarse) steps.
+    refine: bool,
 }
 
 impl Recorder for ForceRecorder {
@@ -32,6 +34,15 @@ impl Recorder for ForceRecorder {
     }
 }
 
+/// What one run of a basis needs: the model, its torque and the every-step settings.
+struct RunSetup {
+    model: GearModel,
+    torque: TorqueSeries,
+    sim: GearSimConfig,
+    /// The exact integrator runs (see [`every_step`]).
+    exact: bool,
+}
+
 /// Forces of one set of re-simulated parameter values: the response with the free amplitudes at
 /// zero and one response per unit amplitude.
 struct Basis {
@@ -43,6 +54,8 @@ struct Basis {
     g: Vec<Vec<f64>>,
     nominal_torque_n_m: f64,
     mean_torque_n_m: f64,
+    /// Refine the maximum between steps, as the exact integrator does (its steps are coarse).
+    refine: bool,
 }
 
 pub(super) struct Evaluator<'a> {
@@ -78,11 +91,8 @@ impl<'a> Evaluator<'a> {
         }
     }
 
-    /// One gear run with every step recorded.
-    fn simulate(
-        &self,
-        values: &[(String, f64)],
-    ) -> Result<(ForceRecorder, windtrain_gear::Layout, f64, f64), StudyError> {
+    /// The gear model, torque and integrator settings of one run at `values`.
+    fn setup(&self, values: &[(String, f64)]) -> Result<RunSetup, StudyError> {
         let s = self.base.with_values(values)?;
         let owned;
         let aero = match &self.aero {
@@ -98,13 +108,34 @@ impl<'a> Evaluator<'a> {
             time_s: aero.time_s.clone(),
             torque_n_m: aero.hub_torque_n_m.clone(),
         };
-        let sim = every_step(&model, &cfg.gear_solver)?;
-        let mut rec = ForceRecorder::default();
-        let it = windtrain_gear::integrate(&model, &torque, &sim, self.progress, None, &mut rec)?;
+        let (sim, exact) = every_step(&model, &torque, &cfg.gear_solver)?;
+        Ok(RunSetup {
+            model,
+            torque,
+            sim,
+            exact,
+        })
+    }
+
+    /// One gear run with every step recorded, at step `h` (s; every run of a basis shares it).
+    fn simulate(
+        &self,
+        run: &RunSetup,
+        h: f64,
+    ) -> Result<(ForceRecorder, windtrain_gear::Layout, f64, f64), StudyError> {
+        let mut sim = run.sim.clone();
+        sim.step_s = Some(h);
+        sim.output_rate_hz = 1.0 / h;
+        let mut rec = ForceRecorder {
+            refine: run.exact,
+            ..Default::default()
+        };
+        let m = &run.model;
+        let it = windtrain_gear::integrate(m, &run.torque, &sim, self.progress, None, &mut rec)?;
         Ok((
             rec,
-            model.layout,
-            model.config.nominal_carrier_torque_n_m(),
+            m.layout,
+            m.config.nominal_carrier_torque_n_m(),
             it.window_mean_torque_n_m,
         ))
     }
@@ -136,7 +167,16 @@ impl<'a> Evaluator<'a> {
             runs.push(v);
         }
         let this = &*self;
-        let results: Vec<_> = runs.par_iter().map(|v| this.simulate(v)).collect();
+        // One step for every run: the exact step depends on which transmission-error harmonics
+        // are non-zero, and the run with the amplitudes at zero has none; superposition needs
+        // the forces on one time grid (the smallest step resolves every run).
+        let setups: Vec<_> = runs.par_iter().map(|v| this.setup(v)).collect();
+        let setups = setups.into_iter().collect::<Result<Vec<_>, _>>()?;
+        let h = setups
+            .iter()
+            .filter_map(|r| r.sim.step_s)
+            .fold(f64::INFINITY, f64::min);
+        let results: Vec<_> = setups.par_iter().map(|r| this.simulate(r, h)).collect();
         self.simulations += results.len();
         let mut results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
         let (r0, layout, nominal, mean_torque) = results.remove(0);
@@ -162,6 +202,7 @@ impl<'a> Evaluator<'a> {
             g,
             nominal_torque_n_m: nominal,
             mean_torque_n_m: mean_torque,
+            refine: r0.refine,
         });
         if self.cache.len() >= 4 {
             self.cache.remove(0);
@@ -189,7 +230,7 @@ impl<'a> Evaluator<'a> {
             )));
         }
         let nm = b.layout.meshes();
-        let mut acc = LoadSharingAccumulator::new(&b.layout);
+        let mut acc = LoadSharingAccumulator::with_options(&b.layout, true, b.refine);
         let mut f = vec![0.0; nm];
         for (k, &t) in b.time_s.iter().enumerate() {
             if t < b.window_from_s {
@@ -213,22 +254,36 @@ impl<'a> Evaluator<'a> {
     }
 }
 
-/// The integrator settings that record every step of the run `sim` describes (the same step).
+/// The integrator settings that record every step of the run `sim` describes (the same step),
+/// and whether that run is exact: the exact integrator's step where it runs (`integrator` exact,
+/// or auto on a linear constant-stiffness model; a few thousand steps per case), else 0.9 x the
+/// RK4 stability limit (millions on stiff supports).
 pub(super) fn every_step(
     model: &GearModel,
+    torque: &TorqueSeries,
     sim: &GearSimConfig,
-) -> Result<GearSimConfig, StudyError> {
-    let dt_out = 1.0 / sim.output_rate_hz;
-    let target = match sim.step_s {
-        Some(h) => h,
-        None => sim.step_margin * windtrain_gear::stability_limit(model)?.limit_s,
+) -> Result<(GearSimConfig, bool), StudyError> {
+    use windtrain_gear::GearIntegrator;
+    let exact = match sim.integrator {
+        GearIntegrator::Exact => true,
+        GearIntegrator::Auto => windtrain_gear::discrete::exact_unsupported(model).is_none(),
+        GearIntegrator::Rk4 => false,
     };
-    let per_out = ((dt_out / target) * (1.0 - 1e-12)).ceil().max(1.0);
-    let h = dt_out / per_out;
+    let h = if exact {
+        windtrain_gear::discrete::exact_step(model, torque, sim)?.0
+    } else {
+        let dt_out = 1.0 / sim.output_rate_hz;
+        let target = match sim.step_s {
+            Some(h) => h,
+            None => sim.step_margin * windtrain_gear::stability_limit(model)?.limit_s,
+        };
+        let per_out = ((dt_out / target) * (1.0 - 1e-12)).ceil().max(1.0);
+        dt_out / per_out
+    };
     let mut s = sim.clone();
     s.step_s = Some(h);
     s.output_rate_hz = 1.0 / h;
-    Ok(s)
+    Ok((s, exact))
 }
 
 /// The calibration as a least-squares problem: the evaluator and the targets.
@@ -258,5 +313,62 @@ impl LeastSquares for Problem<'_, '_> {
 
     fn difference_step(&self, c: usize) -> f64 {
         if self.ev.params[c].linear { 1e-6 } else { 1e-4 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use windtrain_gear::GearIntegrator;
+
+    /// The default gearbox under a constant torque and the default solver settings.
+    fn case(integrator: GearIntegrator) -> (GearModel, TorqueSeries, GearSimConfig) {
+        let s = Scenario::default();
+        let cfg = s.stage_configs().unwrap();
+        let model = GearModel::new(&cfg.gearbox).unwrap();
+        let t = cfg.gearbox.nominal_carrier_torque_n_m();
+        let torque = TorqueSeries {
+            time_s: vec![0.0, cfg.gear_solver.duration_s],
+            torque_n_m: vec![t, t],
+        };
+        let mut sim = cfg.gear_solver;
+        sim.integrator = integrator;
+        (model, torque, sim)
+    }
+
+    #[test]
+    fn the_basis_is_recorded_at_the_step_of_the_integrator_that_runs() {
+        // Exact and auto (a linear constant-stiffness model) record at the exact integrator's
+        // step, which resolves the output and the mesh harmonics, not the stiffest mode: it is
+        // the one `exact_step` chooses, and many times the RK4 step (the basis was recorded at
+        // the RK4 step whatever the integrator, 49-64 s per round trip).
+        let (model, torque, rk4) = case(GearIntegrator::Rk4);
+        let (r, r_exact) = every_step(&model, &torque, &rk4).unwrap();
+        assert!(!r_exact);
+        let limit = windtrain_gear::stability_limit(&model).unwrap().limit_s;
+        let h_rk4 = r.step_s.unwrap();
+        assert!(h_rk4 <= rk4.step_margin * limit * (1.0 + 1e-12));
+        for i in [GearIntegrator::Exact, GearIntegrator::Auto] {
+            let (_, torque, sim) = case(i);
+            let (e, exact) = every_step(&model, &torque, &sim).unwrap();
+            assert!(exact, "{i:?}");
+            let (h, _) = windtrain_gear::discrete::exact_step(&model, &torque, &sim).unwrap();
+            assert_eq!(e.step_s, Some(h));
+            assert_eq!(e.output_rate_hz, 1.0 / h);
+            assert!(h > 10.0 * h_rk4, "{i:?}: {h} vs {h_rk4}");
+        }
+    }
+
+    #[test]
+    fn a_time_varying_model_keeps_the_rk4_basis_under_auto() {
+        let mut s = Scenario::default();
+        s.gearbox.contact_loss = true;
+        let cfg = s.stage_configs().unwrap();
+        let model = GearModel::new(&cfg.gearbox).unwrap();
+        let (_, torque, sim) = case(GearIntegrator::Auto);
+        let (r, exact) = every_step(&model, &torque, &sim).unwrap();
+        assert!(!exact);
+        let limit = windtrain_gear::stability_limit(&model).unwrap().limit_s;
+        assert!(r.step_s.unwrap() <= sim.step_margin * limit * (1.0 + 1e-12));
     }
 }
