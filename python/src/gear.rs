@@ -51,6 +51,7 @@ fn gear_run_dict(py: Python<'_>, r: windtrain::gear::GearRun) -> PyResult<Bound<
     d.set_item("step_s", r.step_s)?;
     d.set_item("step_limit_s", r.step_limit_s)?;
     d.set_item("step_count", r.step_count)?;
+    d.set_item("integrator", to_py(py, &r.integrator)?)?;
     d.set_item("dof_names", r.dof_names)?;
     d.set_item("mesh_names", r.mesh_names)?;
     d.set_item("bearing_names", r.bearing_names)?;
@@ -228,7 +229,10 @@ impl PyGearModel {
             windtrain::gear::simulate(m, &series, &cfg, p)
         })?
         .py_err()?;
-        crate::convert::wrap(gear_run_dict(py, r)?, "GearRun")
+        let (_, why) = windtrain::study::pipeline::integrator_choice(m, cfg.integrator);
+        let d = gear_run_dict(py, r)?;
+        d.set_item("integrator_reason", why)?;
+        crate::convert::wrap(d, "GearRun")
     }
 
     fn __repr__(&self) -> String {

@@ -280,6 +280,15 @@ fn run_from(result: &Bound<'_, PyAny>) -> PyResult<RunResult> {
         sl_ring_planet: left_right_from(&g, "sl_ring_planet")?,
         displacements,
         step_s: g.getattr("step_s")?.extract()?,
+        // Absent from results of a module built before the integrator was reported.
+        integrator: g
+            .getattr("integrator")
+            .and_then(|v| v.extract())
+            .unwrap_or_default(),
+        integrator_reason: g
+            .getattr("integrator_reason")
+            .and_then(|v| v.extract())
+            .unwrap_or_default(),
         load_sharing,
         planet_sharing: planet_sharing.clone(),
         torque_time_shift_s: 0.0,

@@ -38,6 +38,8 @@ pub fn gear_dict<'py>(py: Python<'py>, g: GearSeries) -> PyResult<Bound<'py, PyD
         sl_ring_planet: slrp,
         displacements,
         step_s,
+        integrator,
+        integrator_reason,
         ..
     } = g;
     d.set_item("sun_planet_force_n", left_right(py, fsp.left, fsp.right)?)?;
@@ -53,6 +55,8 @@ pub fn gear_dict<'py>(py: Python<'py>, g: GearSeries) -> PyResult<Bound<'py, PyD
     d.set_item("displacements", disp)?;
     d.set_item("displacement_units", units)?;
     d.set_item("step_s", step_s)?;
+    d.set_item("integrator", integrator)?;
+    d.set_item("integrator_reason", integrator_reason)?;
     Ok(d)
 }
 

@@ -46,7 +46,8 @@ def test_identical_planets_share_load_equally_in_statics(model):
 
 
 def test_simulate_constant_and_series_torque(model):
-    sim = {"duration_s": 0.1, "transient_s": 0.02, "output_rate_hz": 1000.0}
+    # RK4 by name: the default (auto) runs this linear gearbox exactly, above the RK4 limit.
+    sim = {"duration_s": 0.1, "transient_s": 0.02, "output_rate_hz": 1000.0, "integrator": "rk4"}
     r = model.simulate(1.302e6, sim, n_threads=1)
     nt = r["time_s"].size
     assert r["displacement"].shape == (model.dofs, nt)
@@ -58,13 +59,18 @@ def test_simulate_constant_and_series_torque(model):
     # A constant series is the constant torque: same integration, same bits.
     np.testing.assert_array_equal(r.ring_planet_force_n, r2.ring_planet_force_n)
     assert 0 < r["step_s"] <= model.stability_limit()["limit_s"]
+    assert r["integrator"] == "rk4"
+    auto = model.simulate(1.302e6, {**sim, "integrator": "auto"}, n_threads=1)
+    assert auto["integrator"] == "exact" and "linear" in auto["integrator_reason"]
 
 
 def test_bad_gear_inputs(model):
     with pytest.raises(windtrain.ConfigError, match="torque"):
         model.simulate("lots")  # type: ignore[arg-type]
     with pytest.raises(windtrain.ConfigError, match="step_s"):
-        model.simulate(1e6, {"duration_s": 0.01, "transient_s": 0.0, "step_s": 1.0})
+        model.simulate(
+            1e6, {"duration_s": 0.01, "transient_s": 0.0, "step_s": 1.0, "integrator": "rk4"}
+        )
     with pytest.raises(windtrain.ConfigError) as e:
         GearModel({"planet_count": 0})
     assert "planet_count" in str(e.value)

@@ -179,6 +179,7 @@ pub fn run(mut a: RunArgs) -> CliResult {
          window {:.2}..{:.2} s)\n\
          K_gamma {:.4} (IEC 61400-4, whole planet: SL rp {:.4}, sp {:.4}); helix split rp {} sp {} \
          (% of a planet's mesh load on one helix, worst instant)\n\
+         gear integrator: {}, step {:.3e} s; {}\n\
          wall time {:.2} s (wind {:.2} s, aero {:.2} s, gear {:.2} s); {} files in {}",
         ls.rp_left.global_sl,
         ls.rp_right.global_sl,
@@ -191,6 +192,9 @@ pub fn run(mut a: RunArgs) -> CliResult {
         whole.sl.sun_planet,
         whole.ring_split_text(),
         windtrain_paper::sharing::split_text(&whole.helix_left_share.sun_planet),
+        result.gear.integrator,
+        result.gear.step_s,
+        result.gear.integrator_reason,
         t0.elapsed().as_secs_f64(),
         result.timing_s.wind_s,
         result.timing_s.aero_s,

@@ -744,16 +744,18 @@ pub const MAX_TORQUE_FACTOR: f64 = 100.0;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum GearIntegrator {
-    /// Fixed-step classical RK4 at the stability-limited step (the reference; every option).
-    #[default]
+    /// Fixed-step classical RK4 at the stability-limited step (the reference and the paper's
+    /// method; every option).
     Rk4,
     /// Exact discretisation of the linear constant-stiffness model (`crate::discrete`): the
     /// step resolves the output and the mesh harmonics, not the stiffest mode. Refuses the
     /// options it cannot represent exactly (see `crate::discrete::exact_unsupported`).
     Exact,
     /// The exact discretisation wherever it is valid (no option `exact_unsupported` names), RK4
-    /// where not; the run's `integrator` says which ran. Not the default (it changes results
-    /// at the 1e-6 level against RK4's).
+    /// where not; the run's `integrator` says which ran. The default: it agrees with RK4 at
+    /// the integrator-tolerance level (SL within 1e-5, see `tests/it/exact_discretisation.rs`)
+    /// at a fraction of the cost.
+    #[default]
     Auto,
 }
 
@@ -771,7 +773,8 @@ pub struct GearSimConfig {
     pub step_s: Option<f64>,
     /// Fraction of the RK4 stability limit used by the automatic step (0.9).
     pub step_margin: f64,
-    /// Integrator: "rk4" (default, the reference) or "exact" (linear constant-stiffness model).
+    /// Integrator: "auto" (default: "exact" where the model is linear and constant-stiffness,
+    /// "rk4" where not), "rk4" (the reference, the paper's method) or "exact".
     pub integrator: GearIntegrator,
 }
 
@@ -783,7 +786,7 @@ impl Default for GearSimConfig {
             output_rate_hz: 1000.0,
             step_s: None,
             step_margin: 0.9,
-            integrator: GearIntegrator::Rk4,
+            integrator: GearIntegrator::Auto,
         }
     }
 }

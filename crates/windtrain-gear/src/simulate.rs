@@ -1252,6 +1252,7 @@ mod tests {
             transient_s: 0.1,
             output_rate_hz: 1.0 / h,
             step_s: Some(h),
+            integrator: crate::GearIntegrator::Rk4, // RK4's limit (auto would run exact)
             ..Default::default()
         };
         let e = simulate(&m, &torque, &sim(1.01 * bound), &Progress::new()).unwrap_err();

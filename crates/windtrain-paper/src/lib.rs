@@ -324,6 +324,23 @@ pub fn paper_sections(r: &PaperResults) -> Vec<Section> {
     out
 }
 
+/// The gear integrator the scenario's cases run (`exact` or `rk4`) and why: the paper's
+/// analyses vary stiffnesses, loads and errors, never an option that decides it, so one answer
+/// holds for every case (the herringbone-tie section names its own).
+pub fn gear_integrator(s: &Scenario) -> (String, String) {
+    let model = s
+        .stage_configs()
+        .map_err(StudyError::from)
+        .and_then(|c| Ok((windtrain_gear::GearModel::new(&c.gearbox)?, c.gear_solver)));
+    match model {
+        Ok((m, sim)) => windtrain_study::pipeline::integrator_choice(&m, sim.integrator),
+        Err(e) => (
+            "none".into(),
+            format!("the gear model cannot be built: {e}"),
+        ),
+    }
+}
+
 /// The report's opening paragraph.
 const INTRO: &str = "windtrain reproduces the analyses of sections 3-4 of the paper (turbulent \
     wind -> BEM rotor -> herringbone planetary gear, load sharing). Every figure below was \
@@ -367,6 +384,10 @@ pub fn write_paper(r: &PaperResults, dir: &Path) -> Result<(), StudyError> {
             t.seeds,
             t.wind_bins
         ),
+        {
+            let (ran, why) = gear_integrator(&r.scenario);
+            format!("Gear integrator: {ran}; {why}.")
+        },
     ];
     let page = dir.join("report.html");
     write_report(&page, "windtrain: the paper's analyses", &intro, &sections)

@@ -236,6 +236,8 @@ pub fn paper_summary(r: &PaperResults) -> Value {
     let mut out = serde_json::Map::new();
     out.insert("windtrain_version".into(), json!(env!("CARGO_PKG_VERSION")));
     out.insert("scenario".into(), json!(r.scenario));
+    let (ran, why) = crate::gear_integrator(&r.scenario);
+    out.insert("gear_integrator".into(), json!({"ran": ran, "reason": why}));
     let planets = r.scenario.gearbox.planet_count;
     out.insert("planet_count".into(), json!(planets));
     if let Some(t) = &r.table3 {

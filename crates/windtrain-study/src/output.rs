@@ -37,8 +37,15 @@ pub struct RunSummary {
     pub channels: Vec<ChannelStats>,
     /// Mean wind speed at hub height, m/s.
     pub hub_mean_speed_m_s: f64,
-    /// RK4 step of the gear stage, s.
+    /// Step of the gear stage's integrator, s.
     pub gear_step_s: f64,
+    /// The gear integrator that ran (`exact` or `rk4`) and why (see
+    /// [`crate::pipeline::integrator_choice`]).
+    #[serde(default)]
+    pub gear_integrator: String,
+    /// Why that integrator ran, one line.
+    #[serde(default)]
+    pub gear_integrator_reason: String,
     /// Wall time per stage, s.
     pub timing_s: StageTiming,
 }
@@ -84,6 +91,8 @@ impl RunSummary {
             channels,
             hub_mean_speed_m_s: a.hub_mean_speed_m_s,
             gear_step_s: r.gear.step_s,
+            gear_integrator: r.gear.integrator.clone(),
+            gear_integrator_reason: r.gear.integrator_reason.clone(),
             timing_s: r.timing_s,
         })
     }

@@ -71,8 +71,14 @@ pub struct GearSeries {
     /// Displacements of the central members, axial z in m and torsional theta in rad, named
     /// `{ring|sun}_{L|R}_{axial|torsional}` (e.g. `ring_L_axial`).
     pub displacements: Vec<Channel>,
-    /// RK4 step used, s.
+    /// Step of the integrator that ran, s.
     pub step_s: f64,
+    /// The gear integrator that ran: `exact` or `rk4` (see [`integrator_choice`]).
+    #[serde(default)]
+    pub integrator: String,
+    /// Why that integrator ran (what was requested, and what `auto` found), one line.
+    #[serde(default)]
+    pub integrator_reason: String,
     /// Eq. 40 per mesh type and side, computed by the gear stage at every integration step over
     /// t >= transient_s.
     #[serde(default)]
@@ -388,10 +394,45 @@ pub fn gear_stage(
     let (load_sharing, planet_sharing) = it.load_sharing(&model, &cfg.gear_solver)?;
     let mut g = rec.series;
     g.step_s = it.step_s;
+    (g.integrator, g.integrator_reason) = integrator_choice(&model, cfg.gear_solver.integrator);
     g.load_sharing = load_sharing;
     g.planet_sharing = planet_sharing;
     g.torque_time_shift_s = fit.shift_s;
     Ok(g)
+}
+
+/// The integrator `windtrain_gear::integrate` runs for `model` under `requested` (`exact` or
+/// `rk4`), and why, in one line for the summaries. `auto` (the default) takes the exact
+/// discretisation wherever `windtrain_gear::discrete::exact_unsupported` names no option.
+pub fn integrator_choice(
+    model: &windtrain_gear::GearModel,
+    requested: windtrain_gear::GearIntegrator,
+) -> (String, String) {
+    use windtrain_gear::GearIntegrator::{Auto, Exact, Rk4};
+    let (ran, why) = match requested {
+        Rk4 => (
+            "rk4",
+            "gear_solver.integrator = \"rk4\" (the paper's method, the reference)".to_string(),
+        ),
+        Exact => ("exact", "gear_solver.integrator = \"exact\"".to_string()),
+        Auto => match windtrain_gear::discrete::exact_unsupported(model) {
+            None => (
+                "exact",
+                "auto (the default): the gear model is linear with constant mesh stiffness, so \
+                 its exact discretisation applies (agrees with RK4 to about 1e-5 in SL; \
+                 gear_solver.integrator = \"rk4\" for the paper's method)"
+                    .to_string(),
+            ),
+            Some(opt) => (
+                "rk4",
+                format!(
+                    "auto (the default): gearbox.{opt} makes the gear model time-varying or \
+                     nonlinear, which only RK4 integrates"
+                ),
+            ),
+        },
+    };
+    (ran.to_string(), why)
 }
 
 /// The central members' displacement channels: (member, side, DOF offset, label, unit).

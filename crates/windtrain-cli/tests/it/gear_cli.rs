@@ -85,7 +85,9 @@ fn simulate_writes_series_and_summary() {
     let out = windtrain()
         .args(["gear", "simulate", "--quiet", "--torque"])
         .arg(&csv)
-        .args(["--duration-s", "0.2", "--transient-s", "0.05", "--out"])
+        // RK4 by name (the default, auto, runs this linear gearbox exactly, with no limit).
+        .args(["--duration-s", "0.2", "--transient-s", "0.05"])
+        .args(["--set", "gear_solver.integrator=rk4", "--out"])
         .arg(&out_dir)
         .output()
         .unwrap();
@@ -118,7 +120,13 @@ fn simulate_writes_series_and_summary() {
             "--duration-s",
             "0.1",
         ])
-        .args(["--step-s", "1e-3", "--out"])
+        .args([
+            "--step-s",
+            "1e-3",
+            "--set",
+            "gear_solver.integrator=rk4",
+            "--out",
+        ])
         // Another configuration: another folder (the first one records its run).
         .arg(dir.path().join("out2"))
         .output()
@@ -187,7 +195,8 @@ fn pulling_contacts_are_flagged_in_text_and_json() {
     assert!(text.contains("global SL: INVALID"), "{text}");
     assert!(text.contains("exact-discretisation steps"), "{text}");
     assert!(!text.contains("RK4"), "{text}");
-    // The default case is valid and says RK4.
+    // The default case is valid and says which integrator auto chose (exact) and why; RK4 by
+    // name says RK4.
     let (s, text) = simulate(
         dir.path(),
         "default",
@@ -197,9 +206,24 @@ fn pulling_contacts_are_flagged_in_text_and_json() {
     assert_eq!(s["tensile_samples"], 0);
     assert!(s["global"]["rp_left"].as_f64().unwrap() > 1.0);
     assert!(
-        text.contains("RK4 steps") && !text.contains("INVALID"),
+        text.contains("exact-discretisation steps")
+            && text.contains("\"auto\" chose it")
+            && !text.contains("INVALID"),
         "{text}"
     );
+    let (_, text) = simulate(
+        dir.path(),
+        "rk4",
+        &[
+            "--duration-s",
+            "0.3",
+            "--transient-s",
+            "0.1",
+            "--set",
+            "gear_solver.integrator=rk4",
+        ],
+    );
+    assert!(text.contains("RK4 steps"), "{text}");
 }
 
 #[test]

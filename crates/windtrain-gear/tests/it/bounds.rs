@@ -32,6 +32,7 @@ fn a_cancel_inside_one_output_interval_stops_the_run() {
     // One output sample per 0.01 s at a 1e-9 s step: 1e7 steps inside each output interval, so
     // only the in-interval check can stop it (the per-sample check would wait minutes).
     let sim = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
         duration_s: 0.02,
         transient_s: 0.01,
         output_rate_hz: 100.0,

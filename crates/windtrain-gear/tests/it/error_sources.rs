@@ -43,9 +43,13 @@ fn max4(g: &PerMeshSide<f64>) -> f64 {
 fn default_run_is_bit_identical_to_the_build_before_the_error_sources() {
     // Global SL of `windtrain gear simulate --duration-s 0.3 --transient-s 0.1` (defaults,
     // nominal torque) printed by the build before this change (commit 990b6c6), to the last bit.
+    // RK4 by name: these are RK4's bits (the reference). Since issue 20 the default is auto (the
+    // exact discretisation here), checked against RK4 in exact_discretisation.rs and in
+    // crates/windtrain-paper/tests/it/rk4_cross_check.rs.
     let c = GearboxConfig::default();
     let m = GearModel::new(&c).unwrap();
     let sim = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
         duration_s: 0.3,
         transient_s: 0.1,
         ..Default::default()
@@ -501,6 +505,7 @@ fn contact_line_stiffness_is_constant_at_integer_overlap_and_has_the_given_mean(
     };
     let m = GearModel::new(&c).unwrap();
     let sim = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
         duration_s: 0.1,
         transient_s: 0.02,
         step_s: Some(5e-5),

@@ -47,6 +47,7 @@ pub fn turbulent_torque(mean: f64, duration_s: f64) -> TorqueSeries {
 
 fn sims(duration_s: f64, transient_s: f64, rate: f64) -> (GearSimConfig, GearSimConfig) {
     let rk4 = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
         duration_s,
         transient_s,
         output_rate_hz: rate,
@@ -422,7 +423,10 @@ fn integrator_is_a_named_config_field() {
     let s: GearSimConfig = serde_json::from_str(r#"{"integrator": "exact"}"#).unwrap();
     assert_eq!(s.integrator, GearIntegrator::Exact);
     assert!(s.validate().is_ok());
-    assert_eq!(GearSimConfig::default().integrator, GearIntegrator::Rk4);
+    // The default is auto (issue 20): exact where valid, RK4 where not.
+    assert_eq!(GearSimConfig::default().integrator, GearIntegrator::Auto);
+    let s: GearSimConfig = serde_json::from_str(r#"{"step_margin": 0.9}"#).unwrap();
+    assert_eq!(s.integrator, GearIntegrator::Auto);
     let e = serde_json::from_str::<GearSimConfig>(r#"{"integrator": "euler"}"#).unwrap_err();
     assert!(e.to_string().contains("euler"), "{e}");
 }

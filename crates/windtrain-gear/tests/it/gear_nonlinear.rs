@@ -9,6 +9,7 @@ use windtrain_gear::*;
 fn run(c: &GearboxConfig, torque: f64, duration: f64) -> (GearModel, GearRun) {
     let m = GearModel::new(c).unwrap();
     let sim = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
         duration_s: duration,
         transient_s: 0.5 * duration,
         output_rate_hz: 20_000.0,
@@ -22,6 +23,7 @@ fn run(c: &GearboxConfig, torque: f64, duration: f64) -> (GearModel, GearRun) {
 fn unloaded_forces(c: &GearboxConfig, duration: f64) -> Vec<Vec<f64>> {
     let m = GearModel::new(c).unwrap();
     let sim = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
         duration_s: duration,
         transient_s: 0.5 * duration,
         output_rate_hz: 20_000.0,

@@ -389,6 +389,7 @@ fn lti_steady_state_matches_closed_form_and_rk4_is_fourth_order() {
     let m = GearModel::new(&te_only(2)).unwrap();
     let orbit = lti_orbit(&m);
     let sim = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
         duration_s: 0.06,
         transient_s: 0.0,
         output_rate_hz: 2000.0,
@@ -404,6 +405,7 @@ fn lti_steady_state_matches_closed_form_and_rk4_is_fourth_order() {
     let mut errs = Vec::new();
     for div in [4.0, 8.0] {
         let sim = GearSimConfig {
+            integrator: GearIntegrator::Rk4,
             duration_s: 0.03,
             transient_s: 0.0,
             output_rate_hz: 1.0 / dt_out,
@@ -561,6 +563,7 @@ fn undamped_energy_change_equals_rk4_amplification() {
         let h = frac * lim;
         let steps = 2000usize;
         let sim = GearSimConfig {
+            integrator: GearIntegrator::Rk4,
             duration_s: steps as f64 * h,
             transient_s: 0.0,
             output_rate_hz: 1.0 / (100.0 * h),

@@ -217,6 +217,7 @@ fn soft_supports_with_a_stiff_carrier_get_a_step_limit() {
     assert!(lim.limit_s > 0.0 && lim.limit_s.is_finite(), "{lim:?}");
     let torque = TorqueSeries::constant(1.302e6);
     let sim = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
         duration_s: 0.05,
         transient_s: 0.025,
         ..Default::default()

@@ -78,8 +78,11 @@ fn failed_grid_cases_are_nan_listed_and_counted() {
     // A user step of 8e-5 s is stable at K_s = 1e7 (the automatic step there is 9.1e-5 s) but far
     // above the RK4 bound of a 1e12 N/m sun support (2 sqrt 2 / sqrt(K / m_half) = 3.1e-5 s): that
     // case fails on its own. It must be NaN, never 0.0 (which entered the grid means before).
+    // RK4 by name: the default (auto) runs this linear gearbox exactly, which has no stability
+    // bound and would not fail.
     let mut s = short();
     s.gear_solver.step_s = Some(8e-5);
+    s.gear_solver.integrator = windtrain_gear::GearIntegrator::Rk4;
     let g = stiffness_grid(
         &s,
         K_SUN,

@@ -6,4 +6,5 @@ mod aero_chain;
 mod analyses;
 mod calibrated;
 mod paper_summary;
+mod rk4_cross_check;
 mod sharing;

@@ -77,6 +77,9 @@ const KEYS: &[&str] = &[
 /// controller, the SL > N flag); the keys above stay.
 const KEYS_ISSUE20: &[&str] = &[
     "planet_count",
+    // Which gear integrator the cases ran and why (auto is the default).
+    "gear_integrator.ran",
+    "gear_integrator.reason",
     "herringbone_tie.conditions",
     "herringbone_tie.integrator",
     "herringbone_tie.statement",

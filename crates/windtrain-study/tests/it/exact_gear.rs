@@ -45,7 +45,11 @@ fn exact_gear_dels_match_rk4_on_a_turbulent_hub_torque() {
         time_s: aero.time_s.clone(),
         torque_n_m: aero.hub_torque_n_m.clone(),
     };
-    let rk4 = cfg.gear_solver.clone();
+    // RK4 by name (the default, auto, runs this linear gearbox exactly).
+    let rk4 = GearSimConfig {
+        integrator: GearIntegrator::Rk4,
+        ..cfg.gear_solver.clone()
+    };
     let exact = GearSimConfig {
         integrator: GearIntegrator::Exact,
         ..rk4.clone()
@@ -122,4 +126,43 @@ fn the_scenario_selects_the_exact_integrator_with_a_set_override() {
     .unwrap_err()
     .to_string();
     assert!(bad.contains("integrator"), "{bad}");
+}
+
+#[test]
+fn the_default_is_auto_and_every_run_says_which_integrator_ran_and_why() {
+    // Issue 20: auto by default, exact on the paper's linear gearbox, RK4 where an option makes
+    // the model nonlinear; the gear series and the run summary carry the choice and its reason.
+    let mut s = scenario();
+    s.simulation.duration_s = 1.0;
+    s.simulation.transient_s = 0.3;
+    assert_eq!(s.gear_solver.integrator, GearIntegrator::Auto);
+    let r = windtrain_study::run_scenario(&s, &Progress::new()).unwrap();
+    assert_eq!(r.gear.integrator, "exact");
+    assert!(
+        r.gear.integrator_reason.contains("auto"),
+        "{}",
+        r.gear.integrator_reason
+    );
+    let sum = windtrain_study::RunSummary::of(&r).unwrap();
+    assert_eq!(sum.gear_integrator, "exact");
+    assert_eq!(sum.gear_integrator_reason, r.gear.integrator_reason);
+    let mut nl = s.clone();
+    nl.gearbox.contact_loss = true;
+    let (aero, _) = aero_stage(&nl, &Progress::new()).unwrap();
+    let g = gear_stage(&nl, &aero, &Progress::new()).unwrap();
+    assert_eq!(g.integrator, "rk4");
+    assert!(
+        g.integrator_reason.contains("gearbox.contact_loss"),
+        "{}",
+        g.integrator_reason
+    );
+    let mut rk = s.clone();
+    rk.gear_solver.integrator = GearIntegrator::Rk4;
+    let g = gear_stage(&rk, &aero, &Progress::new()).unwrap();
+    assert_eq!(g.integrator, "rk4");
+    assert!(
+        g.integrator_reason.contains("paper's method"),
+        "{}",
+        g.integrator_reason
+    );
 }
