@@ -231,6 +231,13 @@ pub fn write_paper_pair(pair: &PaperPair, dir: &Path) -> Result<(), StudyError> 
             r.timing_s.total,
             cal.timing_s.total
         ),
+        {
+            let ((d, dw), (c, cw)) = (
+                crate::gear_integrator(&r.scenario),
+                crate::gear_integrator(&cal.scenario),
+            );
+            format!("Gear integrator: default scenario {d} ({dw}); calibrated scenario {c} ({cw}).")
+        },
     ];
     let page = dir.join("report.html");
     write_report(

@@ -215,3 +215,29 @@ fn seeds_and_wind_bins_agree_with_rk4() {
     };
     close("wind bins SL and K_gamma", &sl(&ba), &sl(&br));
 }
+
+#[test]
+fn the_report_says_which_gear_integrator_ran_and_why() {
+    // The intro of report.html and summary.json's gear_integrator name the integrator and the
+    // reason (Figs 9-11 only: the statement depends on the scenario, not on the analyses run).
+    let dir =
+        std::env::temp_dir().join(format!("windtrain-paper-integrator-{}", std::process::id()));
+    for (integrator, ran, why) in [
+        (GearIntegrator::Auto, "exact", "auto (the default)"),
+        (GearIntegrator::Rk4, "rk4", "the reference"),
+    ] {
+        let mut s = pair(Scenario::default()).0;
+        s.gear_solver.integrator = integrator;
+        let only = [windtrain_paper::Analysis::Revolution];
+        let r = windtrain_paper::run_paper(&s, &only, None, false, &Progress::new()).unwrap();
+        windtrain_paper::write_paper(&r, &dir).unwrap();
+        let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+        assert!(html.contains(&format!("Gear integrator: {ran}; ")), "{ran}");
+        assert!(html.contains(why), "{why}");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(v["gear_integrator"]["ran"], ran);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
