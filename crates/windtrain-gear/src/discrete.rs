@@ -420,7 +420,7 @@ pub(crate) fn integrate_exact<R: Recorder>(
     let n_out = (sim.duration_s * sim.output_rate_hz).round().max(1.0) as usize;
     if n_out > MAX_OUTPUT_SAMPLES {
         return Err(GearError::Config(ConfigError::inconsistent(
-            &["duration_s", "output_rate_hz"],
+            &["gear_solver.duration_s", "gear_solver.output_rate_hz"],
             format!(
                 "{n_out} output samples exceed the limit of {MAX_OUTPUT_SAMPLES} (memory); lower output_rate_hz or split the run"
             ),
