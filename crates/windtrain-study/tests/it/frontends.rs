@@ -54,7 +54,10 @@ fn the_generated_field_covers_a_late_start() {
 
 #[test]
 fn gear_only_sweep_equals_single_runs_and_records_failed_cases() {
-    let s = tiny();
+    let mut s = tiny();
+    // A face width of the user's own (the paper's Table 2 stiffness with the paper's default
+    // geometry gives no ISO 6336 warning): its stiffness check is the warning followed below.
+    s.gearbox.helix_face_width_m = 0.1;
     let axes = vec![SweepAxis {
         parameter: "gearbox.sun_support_n_per_m".into(),
         values: vec![1e7, 1e9, -1.0],
@@ -80,7 +83,7 @@ fn gear_only_sweep_equals_single_runs_and_records_failed_cases() {
         "{failures:?}"
     );
     assert!(sw.load_sharing()[2].is_none());
-    // The default gearbox's ISO 6336 check travels with the result, once however many cases.
+    // The gearbox's ISO 6336 check travels with the result, once however many cases.
     assert!(!sw.warnings.is_empty());
     let mut seen = sw.warnings.clone();
     seen.dedup();
