@@ -900,7 +900,7 @@ class GearSimConfig:
         """Fraction of the RK4 stability limit used by the automatic step (0.9). (-)"""
     @property
     def integrator(self) -> str:
-        """Integrator: "rk4" (default, the reference) or "exact" (linear constant-stiffness model). (-)"""
+        """Integrator: "auto" (default: "exact" where the model is linear and constant-stiffness, "rk4" where not), "rk4" (the reference, the paper's method) or "exact". (-)"""
 
 @final
 class ClimateConfig:

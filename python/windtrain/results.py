@@ -338,7 +338,11 @@ class GearSeries(_Summary):
     displacement_units: dict[str, str]
     """Unit of each displacement channel."""
     step_s: float
-    """RK4 step used, s."""
+    """Integration step used, s."""
+    integrator: str = ""
+    """The gear integrator that ran (``exact`` or ``rk4``)."""
+    integrator_reason: str = ""
+    """Why that integrator ran (``auto``, the default, picks exact where the model is linear)."""
     extra: dict[str, Any] = field(default_factory=dict)
     """Outputs of newer Rust versions not listed above, by their Rust field name."""
 
@@ -689,6 +693,10 @@ class GearRun(_DictResult):
     """State at the end: displacements (dofs,)."""
     final_velocity: Array
     """State at the end: velocities (dofs,)."""
+    integrator: str
+    """The gear integrator that ran (``exact`` or ``rk4``)."""
+    integrator_reason: str
+    """Why that integrator ran (``auto``, the default, picks exact where the model is linear)."""
 
     _RENAMED = {
         "mesh_force_n": "sun_planet_force_n / ring_planet_force_n",
@@ -787,6 +795,8 @@ class Modes(_DictResult):
     """Multiplicity of each mode's frequency (n_modes,)."""
     purity: Array
     """How much of the mode lies in its class, - (n_modes,)."""
+    damping_ratio: Array
+    """Modal damping ratio zeta of each mode, - (n_modes,; NaN for the rigid-body mode)."""
     shape: Array
     """Mass-normalised mode shapes (n_modes, dofs)."""
 

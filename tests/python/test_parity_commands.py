@@ -18,9 +18,11 @@ import json
 import re
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
+
 import pytest
 
 import windtrain
@@ -136,9 +138,13 @@ def test_gear_simulate_writes_the_same_folder(torque, tmp_path):
         args += ["--torque-from", str(f)]
         kw["torque_from"] = f
     s = cli(*args, "--out", str(tmp_path / "cli"))
-    # The default gearbox's ISO 6336 notes reach Python as warnings, as they reach stderr.
-    with pytest.warns(windtrain.WindtrainWarning):
+    # A run's warnings (the OpenFAST record's late start) reach Python as WindtrainWarning, as
+    # they reach stderr; the paper's default gearbox gives none in either front end.
+    with warnings.catch_warnings(record=True) as w:
+        warnings.simplefilter("always")
         p = _windtrain._write_gear_simulate(tmp_path / "py", GEAR_CFG, **kw)
+    said = [str(x.message) for x in w if issubclass(x.category, windtrain.WindtrainWarning)]
+    assert not any("ISO 6336" in m for m in said), said
     _same_files(tmp_path / "cli", tmp_path / "py", GEAR_FILES)
     assert _record(tmp_path / "cli") == _record(tmp_path / "py")
     assert _without(s, ("wall_time_s",)) == _without(p, ("wall_time_s",))

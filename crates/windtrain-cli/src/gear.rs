@@ -29,8 +29,8 @@ enum GearCommand {
     Modes(ModesArgs),
     /// Static mesh forces per planet, side and mesh, and the load-sharing coefficients.
     Static(StaticArgs),
-    /// Time simulation (RK4, or the exact discretisation with gear_solver.integrator = "exact")
-    /// under a constant or given carrier torque.
+    /// Time simulation under a constant or given carrier torque (gear_solver.integrator: "auto",
+    /// the default, runs the exact discretisation where the model is linear and RK4 where not).
     Simulate(SimulateArgs),
 }
 
