@@ -131,6 +131,8 @@ fn simulated_k_gamma(
 /// rating.json.
 #[derive(Debug, Serialize)]
 struct Summary<'a> {
+    /// What a reader must know before reading the factors as a verdict (assumed inputs).
+    notes: Vec<String>,
     /// Where K_gamma comes from.
     k_gamma_source: String,
     /// The point rating at `torque_n_m`.
@@ -176,6 +178,7 @@ pub fn run(a: Args) -> CliResult {
         .transpose()
         .map_err(rating_error)?;
     let summary = Summary {
+        notes: notes(gearbox, &cfg.rating),
         k_gamma_source: source,
         point,
         spectrum,
@@ -193,6 +196,29 @@ pub fn run(a: Args) -> CliResult {
         a.out.join("rating.json").display()
     );
     a.common.report(&summary, &text)
+}
+
+/// The inputs of this rating that are windtrain's assumptions, not data: a rating of them is
+/// not a verdict on a real gearbox, and the output says so beside the factors.
+fn notes(g: &GearboxConfig, r: &RatingConfig) -> Vec<String> {
+    let mut n = Vec::new();
+    if g.helix_face_width_m == GearboxConfig::default().helix_face_width_m {
+        n.push(format!(
+            "face width {} m per helix is assumed (the paper gives none; docs/model.md deviation \
+             20, the width at which the paper's mesh stiffness is 7.7-8.3 x ISO 6336-1): the \
+             factors rate that assumed geometry, not the paper's gearbox",
+            g.helix_face_width_m
+        ));
+    }
+    if r.bearing.source.starts_with("assumed") {
+        n.push(format!("planet bearings: {}", r.bearing.source));
+    }
+    n
+}
+
+/// A factor with `*` when it is below its minimum.
+fn factor(v: f64, min: f64) -> String {
+    format!("{v:>6.3}{}", if v < min { "*" } else { " " })
 }
 
 fn opt(v: Option<f64>) -> String {
@@ -213,11 +239,15 @@ fn table(s: &Summary) -> String {
     for m in &p.meshes {
         for (g, name) in m.rating.gears.iter().zip(m.gears) {
             t.push_str(&format!(
-                "    {:12} {:8} {:>6.3}  {:>6.3}\n",
-                m.mesh, name, g.s_h, g.s_f
+                "    {:12} {:8} {} {}\n",
+                m.mesh,
+                name,
+                factor(g.s_h, r.min_safety_pitting),
+                factor(g.s_f, r.min_safety_bending)
             ));
         }
     }
+    t.push_str("    (* below the minimum safety factor)\n");
     if let Some(sp) = &s.spectrum {
         t.push_str(&format!(
             "  over the LDD ({:.0} h scaled x{:.3} to {:.0} h)\n    mesh         gear       S_H     S_F   D_H        D_F\n",
@@ -236,6 +266,9 @@ fn table(s: &Summary) -> String {
                 ));
             }
         }
+    }
+    for n in &s.notes {
+        t.push_str(&format!("  note: {n}\n"));
     }
     let b = s.spectrum.as_ref().map_or(&p.bearing, |sp| &sp.bearing);
     if let Some(b) = b {

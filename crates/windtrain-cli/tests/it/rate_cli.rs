@@ -131,6 +131,25 @@ fn default_run_takes_k_gamma_from_the_gear_simulation() {
         let k = k.as_f64().unwrap();
         assert!((1.0..1.5).contains(&k), "K_gamma {k}");
     }
+    // The default geometry's face width and the planet bearings are windtrain's assumptions,
+    // not the paper's data: said in the file and beside the table, so a factor below its
+    // minimum (marked *) is not read as a verdict on the paper's gearbox.
+    let notes = v["notes"].as_array().unwrap();
+    assert!(notes.iter().any(|n| {
+        n.as_str()
+            .unwrap()
+            .contains("face width 0.09 m per helix is assumed")
+    }));
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.as_str().unwrap().starts_with("planet bearings: assumed"))
+    );
+    assert!(text.contains("note: face width"), "{text}");
+    assert!(
+        text.contains("(* below the minimum safety factor)"),
+        "{text}"
+    );
 }
 
 /// A campaign folder with what `rate` reads: the manifest's gearbox and the results' LDD and
