@@ -221,8 +221,9 @@ fn factor(v: f64, min: f64) -> String {
     format!("{v:>6.3}{}", if v < min { "*" } else { " " })
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map_or("-".into(), |x| format!("{x:.3}"))
+/// [`factor`] of a value that may be absent (`-`).
+fn opt(v: Option<f64>, min: f64) -> String {
+    v.map_or(format!("{:>6} ", "-"), |x| factor(x, min))
 }
 
 fn table(s: &Summary) -> String {
@@ -256,11 +257,11 @@ fn table(s: &Summary) -> String {
         for m in &sp.meshes {
             for g in &m.gears {
                 t.push_str(&format!(
-                    "    {:12} {:8} {:>6}  {:>6}  {:.3e}  {:.3e}\n",
+                    "    {:12} {:8} {} {} {:.3e}  {:.3e}\n",
                     m.mesh,
                     g.gear,
-                    opt(g.s_h),
-                    opt(g.s_f),
+                    opt(g.s_h, r.min_safety_pitting),
+                    opt(g.s_f, r.min_safety_bending),
                     g.damage_pitting,
                     g.damage_bending
                 ));

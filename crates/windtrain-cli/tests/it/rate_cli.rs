@@ -235,3 +235,56 @@ fn bad_input_is_named_with_exit_code_2() {
         assert!(err.contains(name), "{args:?}: {err}");
     }
 }
+
+/// The seam with campaigns: `rate --campaign` on a folder that `windtrain campaign` wrote (not a
+/// hand-made one) rates its lifetime LDD with the campaign's own K_gamma maxima, as the results
+/// file states them.
+#[test]
+fn rate_reads_a_folder_that_windtrain_campaign_wrote() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("c.toml");
+    std::fs::write(
+        &cfg,
+        "seed = 5\nseeds_per_bin = 1\nduration_s = 6.0\ntransient_s = 1.0\n\
+         [climate]\ncut_in_m_s = 8.0\ncut_out_m_s = 16.0\nbin_width_m_s = 4.0\n\
+         [base.aero.control]\nmode = \"fixed-speed-pitch\"\n\
+         [base.wind]\ngrid_ny = 8\ngrid_nz = 8\n",
+    )
+    .unwrap();
+    let camp = dir.path().join("camp");
+    let out = windtrain()
+        .args(["campaign", "--quiet", "--threads", "1", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&camp)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&rate(
+        &["--campaign", camp.to_str().unwrap()],
+        &dir.path().join("r"),
+    ));
+    let results: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(camp.join("results/campaign_results.json")).unwrap(),
+    )
+    .unwrap();
+    for (i, mesh) in ["k_gamma_sun_planet", "k_gamma_ring_planet"]
+        .iter()
+        .enumerate()
+    {
+        let want = results[mesh]["k_gamma_max"].as_f64().unwrap();
+        assert_eq!(v["point"]["k_gamma"][i].as_f64().unwrap(), want, "{mesh}");
+    }
+    assert_eq!(v["k_gamma_source"], "the campaign's largest per mesh");
+    let meshes = v["spectrum"]["meshes"].as_array().unwrap();
+    assert_eq!(meshes.len(), 2);
+    for m in meshes {
+        for g in m["gears"].as_array().unwrap() {
+            assert!(g["damage_pitting"].as_f64().unwrap() > 0.0, "{g}");
+        }
+    }
+}
